@@ -23,6 +23,7 @@
 #include <sectan/error.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <concepts>
 #include <numbers>
@@ -68,6 +69,21 @@ private:
 template <class T>
 constant(T) -> constant<T>;
 
+template <class T>
+struct polynomial;
+} // namespace forcing
+namespace detail {
+template <class T>
+struct polynomial_at;
+/// The values of a line at both ends of a time slab, as a range padded for their rounding.
+template <class T>
+[[nodiscard]] inline range<T> line_range(T v1, T v2) noexcept {
+    const T pad = T(8) * unit_roundoff<T> * std::max(abs_of(v1), abs_of(v2));
+    return widen(range<T>{std::min(v1, v2), std::max(v1, v2)}, pad);
+}
+} // namespace detail
+namespace forcing {
+
 /// F(t) = sum_k coeffs[k] * (t - t_ref)^k, any degree.
 template <class T = double>
 struct polynomial {
@@ -84,19 +100,23 @@ struct polynomial {
     /// sum_n c_n(t_k) I_n(a, tau) with c_n the Taylor coefficients at t_k (computed on the fly).
     [[nodiscard]] T response(T a, T tk, T tau) const {
         const T x = tk - t_ref;
-        const int deg = static_cast<int>(coeffs.size()) - 1;
         T sum = T(0);
-        detail::monomial_convolutions(a, tau, deg, [&](int n, T in) {
-            T cn = T(0), binom = T(1), xp = T(1); // binom = C(k, n), xp = x^(k - n)
-            for (int k = n; k <= deg; ++k) {
-                cn += coeffs[static_cast<std::size_t>(k)] * binom * xp;
-                binom = binom * T(k + 1) / T(k + 1 - n);
-                xp *= x;
-            }
-            sum += cn * in;
-        });
+        detail::monomial_convolutions(a, tau, degree(), [&](int n, T in) { sum += taylor(n, x) * in; });
         return sum;
     }
+    /// The n-th Taylor coefficient at t_ref + x.
+    [[nodiscard]] T taylor(int n, T x) const {
+        T cn = T(0), binom = T(1), xp = T(1); // binom = C(k, n), xp = x^(k - n)
+        for (int k = n; k <= degree(); ++k) {
+            cn += coeffs[static_cast<std::size_t>(k)] * binom * xp;
+            binom = binom * T(k + 1) / T(k + 1 - n);
+            xp *= x;
+        }
+        return cn;
+    }
+    [[nodiscard]] int degree() const noexcept { return static_cast<int>(coeffs.size()) - 1; }
+    /// The engine works from one segment start at a time: keep the Taylor coefficients there.
+    [[nodiscard]] detail::polynomial_at<T> local(T t) const { return {this, t}; }
     /// Interval Horner evaluation: rigorous up to rounding, which the pad covers.
     [[nodiscard]] detail::range<T> range_on(T t1, T t2) const noexcept {
         using std::abs;
@@ -120,6 +140,38 @@ struct polynomial {
     }
 };
 
+} // namespace forcing
+
+namespace detail {
+/// A polynomial seen from one start time tk, its Taylor coefficients there computed once (up to
+/// degree 7; higher degrees forward every call). response(a, tk, tau) is bit-identical to the
+/// polynomial's own, so what the engine computes here the solution reproduces later.
+template <class T>
+struct polynomial_at {
+    static constexpr int max_cached = 7;
+    using scalar_type = T;
+    const forcing::polynomial<T>* p;
+    T tk;
+    std::array<T, max_cached + 1> c{};
+    polynomial_at(const forcing::polynomial<T>* poly, T t) : p(poly), tk(t) {
+        if (p->degree() <= max_cached)
+            for (int n = 0; n <= p->degree(); ++n) c[static_cast<std::size_t>(n)] = p->taylor(n, tk - p->t_ref);
+    }
+    [[nodiscard]] T operator()(T t) const noexcept { return (*p)(t); }
+    [[nodiscard]] T response(T a, T t, T tau) const {
+        if (!(t == tk) || p->degree() > max_cached) return p->response(a, t, tau);
+        T sum = T(0);
+        monomial_convolutions(a, tau, p->degree(), [&](int n, T in) { sum += c[static_cast<std::size_t>(n)] * in; });
+        return sum;
+    }
+    [[nodiscard]] range<T> range_on(T t1, T t2) const noexcept { return p->range_on(t1, t2); }
+    [[nodiscard]] T next_break(T t) const noexcept { return p->next_break(t); }
+    [[nodiscard]] T band(T t) const noexcept { return p->band(t); }
+};
+} // namespace detail
+
+namespace forcing {
+
 /// F(t) = value + slope * (t - t_ref): two scalars, no allocation (a thrust ramp over one step).
 template <class T = double>
 struct linear {
@@ -135,11 +187,7 @@ struct linear {
         detail::monomial_convolutions(a, tau, 1, [&](int n, T in) { r += (n == 0 ? f0 : slope) * in; });
         return r;
     }
-    [[nodiscard]] detail::range<T> range_on(T t1, T t2) const noexcept {
-        const T v1 = (*this)(t1), v2 = (*this)(t2);
-        const T pad = T(8) * detail::unit_roundoff<T> * std::max(detail::abs_of(v1), detail::abs_of(v2));
-        return detail::widen(detail::range<T>{std::min(v1, v2), std::max(v1, v2)}, pad);
-    }
+    [[nodiscard]] detail::range<T> range_on(T t1, T t2) const noexcept { return detail::line_range((*this)(t1), (*this)(t2)); }
     [[nodiscard]] T next_break(T) const noexcept { return detail::infinity<T>; }
     [[nodiscard]] T band(T) const noexcept { return T(0); }
     void validate() const {
@@ -299,11 +347,8 @@ struct piecewise_linear {
     /// The piece holding t as a lighter model (the engine works on it between two breaks).
     [[nodiscard]] linear<T> local(T t) const noexcept { return {(*this)(t), slope(detail_pw::piece(times, t), t), t}; }
     [[nodiscard]] detail::range<T> range_on(T t1, T t2) const noexcept {
-        const T v1 = (*this)(t1);
-        const T v2 = values[detail_pw::piece(times, t1)] + slope(detail_pw::piece(times, t1), t1) * (t2 - times[detail_pw::piece(times, t1)]);
-        using std::abs;
-        const T pad = T(8) * detail::unit_roundoff<T> * std::max(abs(v1), abs(v2));
-        return detail::widen(detail::range<T>{std::min(v1, v2), std::max(v1, v2)}, pad);
+        const auto k = detail_pw::piece(times, t1); // [t1, t2] lies in one piece: its line at t2
+        return detail::line_range((*this)(t1), values[k] + slope(k, t1) * (t2 - times[k]));
     }
     [[nodiscard]] T next_break(T t) const noexcept { return detail_pw::next_time(times, t, 0); }
     [[nodiscard]] T band(T) const noexcept { return T(0); }

@@ -36,6 +36,8 @@
 #include <cmath>
 #include <concepts>
 #include <initializer_list>
+#include <limits>
+#include <type_traits>
 #include <vector>
 
 namespace sectan {
@@ -65,6 +67,31 @@ template <class T>
 inline void require_finite(T x, const char* name) {
     if (!is_finite(x)) throw invalid_argument(message(name, " = ", x, " must be finite"));
 }
+/// y^l for y >= 0 or integer l: by multiplication for the exponents resistance laws use most
+/// (one correctly rounded product, and many times cheaper than pow, which builds every cell);
+/// pow otherwise, and always for autodiff scalars (a jet exponent needs pow's derivative in l).
+template <class T>
+[[nodiscard]] inline T power(T y, T l) {
+    using std::pow;
+    if constexpr (std::is_floating_point_v<T>) {
+        if (l == T(2)) return y * y;
+        if (l == T(1)) return y;
+        if (l == T(0)) return T(1);
+    }
+    return pow(y, l);
+}
+/// Closed form of d l Y^(l-1) = a (the paper's (1.7) with the d it omits): Y in [lo, hi], or -Y
+/// when `mirrored` (R' even in y), else NaN so the engine falls back to its root finder.
+template <class T>
+[[nodiscard]] inline T power_tangent_point(T d, T l, T a, T lo, T hi, bool mirrored) {
+    const T q = a / (l * d);
+    if (q > T(0)) {
+        const T y = power(q, T(1) / (l - T(1)));
+        if (lo <= y && y <= hi) return y;
+        if (mirrored && lo <= -y && -y <= hi) return -y;
+    }
+    return std::numeric_limits<T>::quiet_NaN();
+}
 } // namespace detail
 
 /// R(y) = d * y^l. Any real l other than 0 and 1, d != 0. For integer l > 0 it is defined for
@@ -75,18 +102,9 @@ struct power_law {
     T d;
     T l;
 
-    [[nodiscard]] T value(T y) const {
-        using std::pow;
-        return d * pow(y, l);
-    }
-    [[nodiscard]] T derivative(T y) const {
-        using std::pow;
-        return d * l * pow(y, l - T(1));
-    }
-    [[nodiscard]] T second_derivative(T y) const {
-        using std::pow;
-        return d * l * (l - T(1)) * pow(y, l - T(2));
-    }
+    [[nodiscard]] T value(T y) const { return d * detail::power(y, l); }
+    [[nodiscard]] T derivative(T y) const { return d * l * detail::power(y, l - T(1)); }
+    [[nodiscard]] T second_derivative(T y) const { return d * l * (l - T(1)) * detail::power(y, l - T(2)); }
     [[nodiscard]] bool whole_line() const { return l > T(0) && detail::is_integer(l); }
     [[nodiscard]] T domain_min() const { return whole_line() ? -detail::infinity<T> : T(0); }
 
@@ -104,17 +122,8 @@ struct power_law {
         if (whole_line() && fmod(detail::scalar_part(l), 2.0) != 0.0 && l > T(2)) return {T(0)};
         return {};
     }
-    /// Closed form of R'(Y) = a: Y = (a / (l d))^(1/(l-1)) (the paper's (1.7) with the d it omits).
-    [[nodiscard]] T tangent_point(T a, T lo, T hi) const {
-        using std::pow;
-        const T q = a / (l * d);
-        if (q > T(0)) {
-            const T y = pow(q, T(1) / (l - T(1)));
-            if (lo <= y && y <= hi) return y;
-            if (whole_line() && lo <= -y && -y <= hi) return -y;
-        }
-        return std::numeric_limits<T>::quiet_NaN();
-    }
+    /// Closed form of R'(Y) = a: Y = (a / (l d))^(1/(l-1)).
+    [[nodiscard]] T tangent_point(T a, T lo, T hi) const { return detail::power_tangent_point(d, l, a, lo, hi, whole_line()); }
     void validate() const {
         detail::require_finite(d, "power_law.d");
         detail::require_finite(l, "power_law.l");
@@ -135,21 +144,13 @@ struct signed_power_law {
     T l;
 
     [[nodiscard]] T value(T y) const {
-        using std::abs;
         using std::copysign;
-        using std::pow;
-        return d * copysign(pow(abs(y), l), y);
+        return d * copysign(detail::power(detail::abs_of(y), l), y);
     }
-    [[nodiscard]] T derivative(T y) const {
-        using std::abs;
-        using std::pow;
-        return d * l * pow(abs(y), l - T(1));
-    }
+    [[nodiscard]] T derivative(T y) const { return d * l * detail::power(detail::abs_of(y), l - T(1)); }
     [[nodiscard]] T second_derivative(T y) const {
-        using std::abs;
         using std::copysign;
-        using std::pow;
-        return copysign(d * l * (l - T(1)) * pow(abs(y), l - T(2)), y);
+        return copysign(d * l * (l - T(1)) * detail::power(detail::abs_of(y), l - T(2)), y);
     }
     [[nodiscard]] curvature curvature_on(T lo, T hi) const {
         const T s = d * l * (l - T(1));
@@ -158,16 +159,7 @@ struct signed_power_law {
         return curvature::mixed;
     }
     [[nodiscard]] std::vector<T> split_points() const { return {T(0)}; }
-    [[nodiscard]] T tangent_point(T a, T lo, T hi) const {
-        using std::pow;
-        const T q = a / (l * d);
-        if (q > T(0)) {
-            const T y = pow(q, T(1) / (l - T(1)));
-            if (lo <= y && y <= hi) return y;
-            if (lo <= -y && -y <= hi) return -y;
-        }
-        return std::numeric_limits<T>::quiet_NaN();
-    }
+    [[nodiscard]] T tangent_point(T a, T lo, T hi) const { return detail::power_tangent_point(d, l, a, lo, hi, true); }
     void validate() const {
         detail::require_finite(d, "signed_power_law.d");
         detail::require_finite(l, "signed_power_law.l");

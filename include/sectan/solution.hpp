@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace sectan {
@@ -68,11 +69,26 @@ public:
     std::vector<switch_event<T>> events_;
     std::vector<interval<T>> intervals_;
     T max_width_ = T(0);
+    /// Builds the search index of the segments' start times (sectan::solve calls it last).
+    void index() {
+        for (auto [segs, starts] : {std::pair{&lower_, &lower_starts_}, std::pair{&upper_, &upper_starts_}}) {
+            starts->resize(segs->size());
+            for (std::size_t i = 0; i < segs->size(); ++i) (*starts)[i] = (*segs)[i].t_start;
+        }
+    }
 
 private:
+    /// Start times alone, contiguous: a random look-up touches 8 bytes per probe, not a segment.
+    std::vector<T> lower_starts_, upper_starts_;
+
     [[nodiscard]] const segment<T>& find(const std::vector<segment<T>>& segs, T t) const {
-        auto it = std::upper_bound(segs.begin(), segs.end(), t, [](T v, const segment<T>& s) { return v < s.t_start; });
-        return it == segs.begin() ? segs.front() : *(it - 1);
+        const std::vector<T>& starts = &segs == &lower_ ? lower_starts_ : upper_starts_;
+        if (starts.size() != segs.size()) { // not indexed (a solution filled by hand)
+            auto it = std::upper_bound(segs.begin(), segs.end(), t, [](T v, const segment<T>& s) { return v < s.t_start; });
+            return it == segs.begin() ? segs.front() : *(it - 1);
+        }
+        const auto it = std::upper_bound(starts.begin(), starts.end(), t);
+        return segs[it == starts.begin() ? 0 : static_cast<std::size_t>(it - starts.begin()) - 1];
     }
     void check_time(T t) const {
         if (!(t >= t0_ && t <= t_end_))
@@ -121,14 +137,19 @@ private:
                 const T g = T(forcing_.piece_value(s.t_start)) + sg * T(forcing_.band(s.t_start)) - s.intercept;
                 // Fixed-size chunks: vectorised, and no heap allocation per run.
                 constexpr Eigen::Index chunk = 16;
-                Eigen::Array<T, chunk, 1> z, e;
+                Eigen::Array<T, chunk, 1> z, e, em1;
                 for (Eigen::Index c0 = i; c0 < j; c0 += chunk) {
                     const Eigen::Index n = std::min(chunk, j - c0);
                     for (Eigen::Index m = 0; m < chunk; ++m) z(m) = m < n ? -a * (T(ts(c0 + m)) - s.t_start) : T(0);
                     e = z.exp();
+                    // expm1 on |z| <= 1/2 (where 1 - e would cancel) as its Taylor polynomial, also
+                    // vectorised: the terms up to z^16/16! leave < 1e-17 relative there.
+                    em1 = T(1) / T(20922789888000); // 1/16!
+                    for (int k = 15; k >= 1; --k) em1 = em1 * z + detail::reciprocal_factorial<T>(k);
+                    em1 *= z;
                     for (Eigen::Index m = 0; m < n; ++m) {
                         const T zm = z(m), t = T(ts(c0 + m));
-                        const T i0 = zm == T(0) ? t - s.t_start : ((zm < T(-0.5) || zm > T(0.5)) ? (T(1) - e(m)) / a : -std::expm1(zm) / a);
+                        const T i0 = zm == T(0) ? t - s.t_start : ((zm < T(-0.5) || zm > T(0.5)) ? (T(1) - e(m)) / a : -em1(m) / a);
                         out(c0 + m) = t == s.t_end ? s.y_end : s.y_start * e(m) + g * i0 + sg * s.rounding;
                     }
                 }

@@ -8,6 +8,7 @@
 #include <sectan/sampled_forcing.hpp>
 #include <sectan/solution.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <type_traits>
@@ -86,15 +87,20 @@ solution<T, FM> solve_once(const R& r, const FM& f, T t0, T y0, T t_end, const o
     if (!is_finite(f0)) throw forcing_error(message("the forcing is ", f0, " at t = ", t0));
     const int k0 = start_cell(part, o, y0, f0 - T(r.value(y0)));
     solution<T, FM> sol(f, t0, t_end);
+    std::size_t lower_events = 0;
     for (bound b : {bound::lower, bound::upper}) {
         tracker<T, R> tr(part, b, t0, y0, k0);
         tr.max_events = o.max_segments;
         tr.record(b == bound::lower ? &sol.lower_ : &sol.upper_, &sol.events_);
         tr.advance(f, t_end);
+        if (b == bound::lower) lower_events = sol.events_.size();
     }
-    std::stable_sort(sol.events_.begin(), sol.events_.end(), [](const auto& a, const auto& b) { return a.t < b.t; });
+    // Each bound records its events in time order: one stable merge orders them all.
+    std::inplace_merge(sol.events_.begin(), sol.events_.begin() + static_cast<std::ptrdiff_t>(lower_events), sol.events_.end(),
+                       [](const auto& a, const auto& b) { return a.t < b.t; });
     for (const auto& c : part.cells()) sol.intervals_.push_back({c.lo, c.hi, c.slope, c.above, c.below, c.kind});
     sol.max_width_ = width_certifier<T, R, FM>(sol.forcing(), sol.lower_, sol.upper_).max_width(tol, o.edges.empty() ? 24 : 6);
+    sol.index();
     return sol;
 }
 

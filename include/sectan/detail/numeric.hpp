@@ -103,9 +103,13 @@ template <class T>
     using std::exp;
     using std::expm1;
     const T z = -a * tau;
-    const T e = exp(z);
-    if (z == T(0)) return {e, tau};
-    return {e, (z < T(-0.5) || z > T(0.5)) ? (T(1) - e) / a : -expm1(z) / a};
+    if (z == T(0)) return {T(1), tau};
+    if (z < T(-0.5) || z > T(0.5)) {
+        const T e = exp(z);
+        return {e, (T(1) - e) / a};
+    }
+    const T em1 = expm1(z); // one call for both: 1 + em1 is within an ulp of exp(z)
+    return {T(1) + em1, -em1 / a};
 }
 
 /// Outward allowance for rounding in y = y_s e + g i0 (+ the line's shift): a few ulps of each
@@ -114,6 +118,21 @@ template <class T>
 [[nodiscard]] inline T rounding_allowance(T y_s, T e, T g_max, T shift, T i0) noexcept {
     using std::abs;
     return T(32) * unit_roundoff<T> * (abs(y_s) * std::max(T(1), e) + (g_max + abs(shift)) * i0) + std::numeric_limits<T>::min();
+}
+
+/// 1/k! for k <= 20, from a table (exact to rounding: the factorials are exact in double).
+template <class T>
+[[nodiscard]] inline T reciprocal_factorial(int k) noexcept {
+    static const auto table = [] {
+        std::array<T, 21> r{};
+        T f = T(1);
+        for (int i = 0; i <= 20; ++i) {
+            if (i > 0) f *= T(i);
+            r[static_cast<std::size_t>(i)] = T(1) / f;
+        }
+        return r;
+    }();
+    return table[static_cast<std::size_t>(k)];
 }
 
 /// 1/m for small m, from a table (the series below multiplies instead of dividing).

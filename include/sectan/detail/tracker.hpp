@@ -20,6 +20,7 @@
 
 #include <array>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 namespace sectan::detail {
@@ -40,7 +41,8 @@ template <class T, class F>
         const auto [e, i0] = decay_and_integral(a, tau);
         return yk * e + (T(f.piece_value(tk)) + shift) * i0;
     } else {
-        return yk * exp(-a * tau) + T(f.response(a, tk, tau)) + shift * decay_integral(a, tau);
+        const auto [e, i0] = decay_and_integral(a, tau);
+        return yk * e + T(f.response(a, tk, tau)) + shift * i0;
     }
 }
 
@@ -213,12 +215,16 @@ private:
     [[nodiscard]] hit first_crossing(const F& f, Raw&& raw, T a, T shift, T t_s, T y_s, T t_w, T up, T dn, T eta) const {
         using std::abs;
         using std::exp;
+        if constexpr (piecewise_constant_forcing<F, T>) {
+            if (const auto h = constant_crossing(f, raw, a, shift, t_s, y_s, t_w, up, dn, eta)) return *h;
+        }
         std::array<slab, 256> stack;
         int top = 0;
-        // Predict the crossing (a few Newton steps on the closed form) and search [t_s, just past
-        // the prediction] first: that slab is usually short and monotone, so the search rarely
+        // Predict the crossing (Newton on the closed form) and search [t_s, just past the
+        // prediction] first: that slab is usually short and monotone, so the search rarely
         // bisects. The rest of the window follows, so the FIRST crossing is still the one found.
-        const T t_pred = predict_crossing(f, raw, a, shift, t_s, y_s, t_w, up, dn);
+        const prediction pred = predict_crossing(f, raw, a, shift, t_s, y_s, t_w, up, dn, eta);
+        const T t_pred = pred.t_past;
         if (t_pred < t_w) stack[top++] = {t_pred, raw(t_pred), t_w};
         stack[top++] = {t_s, y_s, t_pred};
         while (top > 0) {
@@ -233,13 +239,17 @@ private:
             const range<T> enc = widen(range<T>{std::min({s.y1, lo_end, y2}), std::max({s.y1, hi_end, y2})}, pad);
             if (enc.hi < up && enc.lo > dn) continue;
             const range<T> slope = g + (-a) * enc;
+            // Monotone slab that ends past a level: its only crossing is the one Newton already
+            // converged to when the slab is the predicted one, else a bracketed root.
             if (slope.lo > T(0)) {
-                if (y2 >= up) return root(f, raw, s, y2, up, eta, +1, a, shift);
-                continue;
+                if (!(y2 >= up)) continue;
+                if (pred.dir > 0 && s.t1 == t_s && s.t2 == t_pred && pred.t_root > s.t1 && pred.t_root < s.t2) return {true, pred.t_root, pred.y_root, +1};
+                return root(f, raw, s, y2, up, eta, +1, a, shift);
             }
             if (slope.hi < T(0)) {
-                if (y2 <= dn) return root(f, raw, s, y2, dn, eta, -1, a, shift);
-                continue;
+                if (!(y2 <= dn)) continue;
+                if (pred.dir < 0 && s.t1 == t_s && s.t2 == t_pred && pred.t_root > s.t1 && pred.t_root < s.t2) return {true, pred.t_root, pred.y_root, -1};
+                return root(f, raw, s, y2, dn, eta, -1, a, shift);
             }
             const T t_min = T(8) * unit_roundoff<T> * std::max(abs(s.t1), abs(s.t2)) + std::numeric_limits<T>::min();
             if (enc.width() <= eta / T(4) || dt <= t_min || top + 2 > static_cast<int>(stack.size())) {
@@ -254,34 +264,70 @@ private:
         return {false, t_w, T(0), 0};
     }
 
-    /// Where Newton on y(t) = level (the level y' points to) lands, a little past it; t_w when
-    /// there is no clear prediction.
+    /// Newton on y(t) = level (the level y' points to): t_past a little beyond its landing point
+    /// (t_w when there is no clear prediction), and the landing point itself when Newton met the
+    /// level to within eta/8 there (dir = 0 otherwise).
+    struct prediction {
+        T t_past, t_root, y_root;
+        int dir;
+    };
     template <class F, class Raw>
-    [[nodiscard]] T predict_crossing(const F& f, Raw&& raw, T a, T shift, T t_s, T y_s, T t_w, T up, T dn) const {
+    [[nodiscard]] prediction predict_crossing(const F& f, Raw&& raw, T a, T shift, T t_s, T y_s, T t_w, T up, T dn, T eta) const {
+        const prediction none{t_w, t_w, T(0), 0};
         T v = T(f(t_s)) + shift - a * y_s;
-        if (!(v != T(0)) || !is_finite(v)) return t_w;
-        const T level = v > T(0) ? up : dn;
+        if (!(v != T(0)) || !is_finite(v)) return none;
+        const int dir = v > T(0) ? +1 : -1;
+        const T level = dir > 0 ? up : dn;
         T t = t_s + (level - y_s) / v;
-        for (int it = 0; it < 4; ++it) {
-            if (!(t > t_s) || !(t < t_w)) return t_w;
-            const T y = raw(t);
+        T y = T(0);
+        bool met = false;
+        for (int it = 0; it < 8; ++it) {
+            if (!(t > t_s) || !(t < t_w)) return none;
+            y = raw(t);
+            if (abs_of(y - level) <= eta / T(8)) {
+                met = true;
+                break;
+            }
             v = T(f(t)) + shift - a * y;
             if (!(v != T(0))) break;
-            const T next = t - (y - level) / v;
-            const bool done = abs_of(next - t) <= T(1e-6) * (t - t_s);
-            t = next;
-            if (done) break;
+            t -= (y - level) / v;
         }
-        if (!(t > t_s) || !(t < t_w)) return t_w;
+        if (!(t > t_s) || !(t < t_w)) return none;
         const T past = t_s + (t - t_s) * T(1.02);
-        return past < t_w ? past : t_w;
+        return {past < t_w ? past : t_w, t, y, met ? dir : 0};
+    }
+
+    /// Constant forcing: y moves monotonically from y_s towards y_eq = g/a (a > 0), so it meets
+    /// the level on that side at most once, at a time known in closed form. nullopt hands the
+    /// decision to the general search (a <= 0, y_s not strictly between the levels, or rounding
+    /// puts the closed form's value at that time off the level).
+    template <class F, class Raw>
+    [[nodiscard]] std::optional<hit> constant_crossing(const F& f, Raw&& raw, T a, T shift, T t_s, T y_s, T t_w, T up, T dn, T eta) const {
+        using std::log1p;
+        if (!(a > T(0)) || !(y_s < up && y_s > dn)) return std::nullopt;
+        const T y_eq = (T(f.piece_value(t_s)) + shift) / a;
+        if (!is_finite(y_eq)) return std::nullopt;
+        const bool rising = y_eq > y_s;
+        if (rising ? !(y_eq > up) : !(y_eq < dn)) return hit{false, t_w, T(0), 0}; // settles inside
+        const T level = rising ? up : dn;
+        const T t = t_s + log1p((y_s - level) / (level - y_eq)) / a;
+        if (!is_finite(t) || !(t > t_s)) return std::nullopt;
+        if (!(t < t_w)) return hit{false, t_w, T(0), 0};
+        const T y = raw(t);
+        if (!(abs_of(y - level) <= eta / T(8))) return std::nullopt;
+        return hit{true, t, y, rising ? +1 : -1};
     }
 
     template <class F, class Raw>
     [[nodiscard]] hit root(const F& f, Raw&& raw, const slab& s, T y2, T level, T eta, int dir, T a, T shift) const {
         using std::abs;
-        auto h = [&](T t) { return raw(t) - level; };
-        auto dh = [&](T t) { return T(f(t)) + shift - a * raw(t); }; // y' from the ODE itself
+        T t_last = s.t1, y_last = s.y1; // Newton asks h'(t) right after h(t): one closed form each
+        auto h = [&](T t) {
+            t_last = t;
+            y_last = raw(t);
+            return y_last - level;
+        };
+        auto dh = [&](T t) { return T(f(t)) + shift - a * (t == t_last ? y_last : raw(t)); }; // y' from the ODE itself
         const T t = newton_root(h, dh, s.t1, s.y1 - level, s.t2, y2 - level, eta / T(8));
         const T y = raw(t);
         if (!(abs(y - level) <= eta / T(4)) && a < T(0))

@@ -26,11 +26,17 @@ public:
     [[nodiscard]] T max_width(T enough, int max_depth) const {
         T worst = T(0);
         std::size_t i = 0, j = 0;
+        // Consecutive slabs share an end: the segment that goes on through it is evaluated there once.
+        memo ml, mu;
         while (i < lo_.size() && j < hi_.size()) {
             const segment<T>& l = lo_[i];
             const segment<T>& u = hi_[j];
             const T ta = std::max(l.t_start, u.t_start), tb = std::min(l.t_end, u.t_end);
-            if (tb > ta) worst = std::max(worst, bound_on(l, u, ta, tb, enough, max_depth));
+            if (tb > ta) {
+                const T la = ml.get(*this, l, bound::lower, ta), ua = mu.get(*this, u, bound::upper, ta);
+                const T lb = ml.get(*this, l, bound::lower, tb), ub = mu.get(*this, u, bound::upper, tb);
+                worst = std::max(worst, bound_on(l, u, ta, tb, la, lb, ua - la, ub - lb, enough, max_depth));
+            }
             if (l.t_end <= u.t_end) ++i;
             else ++j;
         }
@@ -39,22 +45,31 @@ public:
 
 private:
     [[nodiscard]] T value(const segment<T>& s, bound b, T t) const { return segment_value(s, f_, b, t); }
+    struct memo {
+        const segment<T>* s = nullptr;
+        T t = T(0), v = T(0);
+        T get(const width_certifier& c, const segment<T>& seg, bound b, T at) {
+            if (s != &seg || !(t == at)) {
+                s = &seg;
+                t = at;
+                v = c.value(seg, b, at);
+            }
+            return v;
+        }
+    };
 
     /// Enclosure of a moving segment's values on [t1, t2] (see tracker.hpp for why it holds).
     [[nodiscard]] range<T> enclose(const segment<T>& s, T y1, T y2, T t1, T t2, T shift) const {
         using std::exp;
         const T dt = t2 - t1, a = s.slope;
         const range<T> g = f_.range_on(t1, t2) + shift;
-        const T e = exp(-a * dt), i0 = decay_integral(a, dt);
+        const auto [e, i0] = decay_and_integral(a, dt);
         return {std::min({y1, y2, y1 * e + g.lo * i0}), std::max({y1, y2, y1 * e + g.hi * i0})};
     }
 
-    [[nodiscard]] T bound_on(const segment<T>& l, const segment<T>& u, T ta, T tb, T enough, int depth) const {
+    /// la, lb: the lower bound at ta, tb; wa, wb: the width there.
+    [[nodiscard]] T bound_on(const segment<T>& l, const segment<T>& u, T ta, T tb, T la, T lb, T wa, T wb, T enough, int depth) const {
         using std::abs;
-        using std::exp;
-        const T la = value(l, bound::lower, ta), lb = value(l, bound::lower, tb);
-        const T wa = value(u, bound::upper, ta) - la;
-        const T wb = value(u, bound::upper, tb) - lb;
         const T band_l = T(f_.band(l.t_start)), band_u = T(f_.band(u.t_start));
         const T shift_l = -band_l - l.intercept, shift_u = band_u - u.intercept;
         T alpha = T(0), kmax = T(0);
@@ -72,14 +87,16 @@ private:
             kmax = f_.range_on(ta, tb).hi + shift_u - u.slope * l.y_start;
         }
         const T dt = tb - ta;
-        const T z = wa * exp(-alpha * dt) + kmax * decay_integral(alpha, dt);
+        const auto [ea, ia] = decay_and_integral(alpha, dt);
+        const T z = wa * ea + kmax * ia;
         T b = std::max({wa, wb, z});
         // Rounding of this bound itself, relative to the values whose difference it is.
         b += T(64) * unit_roundoff<T> * (abs(wa) + abs(z) + abs(la) + abs(lb) + abs(la + wa) + abs(lb + wb));
         if (b <= enough || depth <= 0 || b <= std::max(wa, wb) * T(1.001)) return b;
         const T m = ta + dt / T(2);
         if (!(m > ta && m < tb)) return b;
-        return std::max(bound_on(l, u, ta, m, enough, depth - 1), bound_on(l, u, m, tb, enough, depth - 1));
+        const T l_m = value(l, bound::lower, m), w_m = value(u, bound::upper, m) - l_m;
+        return std::max(bound_on(l, u, ta, m, la, l_m, wa, w_m, enough, depth - 1), bound_on(l, u, m, tb, l_m, lb, w_m, wb, enough, depth - 1));
     }
 
     const F& f_;

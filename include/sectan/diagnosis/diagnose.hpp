@@ -101,6 +101,48 @@ inline bool better(const candidate_result& a, const candidate_result& b) {
 
 } // namespace detail
 
+/// The verdict from d's spans and ranked candidates: none (no significant span), unexplained (no
+/// usable candidate, or the best removes less than opt.explained_fraction of the held-out gap), or
+/// explained (with the effects, parameters and any candidates that fit as well). `residual_where`
+/// names where the residual spans were counted when that is not obvious.
+inline void decide_verdict(diagnosis& d, const diagnose_options& opt = {}, const char* residual_where = "") {
+    auto& v = d.verdict;
+    v = {};
+    if (d.spans.empty()) {
+        v.status = "none";
+        v.reason = "the measurement stays within the noise threshold of the nominal envelope";
+        return;
+    }
+    if (d.candidates.empty() || !d.candidates.front().usable) {
+        v.status = "unexplained";
+        v.reason = "no candidate effect could be fitted";
+        return;
+    }
+    const auto& best = d.candidates.front();
+    v.shrink = best.shrink;
+    if (best.shrink < opt.explained_fraction) {
+        v.status = "unexplained";
+        v.reason = "the best candidate removes less than half of the held-out gap";
+        return;
+    }
+    v.status = "explained";
+    v.effects = best.spec.ids();
+    const auto keys = best.spec.keys();
+    for (std::size_t q = 0; q < keys.size(); ++q) v.params[keys[q]] = best.params[q];
+    const double unit = d.noise.sigma * d.noise.sigma * d.noise.inflation();
+    for (std::size_t j = 1; j < d.candidates.size(); ++j) {
+        const auto& c = d.candidates[j];
+        if (c.usable && c.shrink >= opt.explained_fraction && (c.heldout_rss - best.heldout_rss) / unit < opt.ambiguity_chi2)
+            v.ambiguous_with.push_back(c.spec.ids());
+    }
+    v.reason = v.ambiguous_with.empty() ? "the best candidate removes at least half of the held-out gap"
+                                        : "explained, but other candidates fit the held-out data as well";
+    v.residual_spans = best.residual_spans;
+    if (best.residual_spans > 0)
+        v.reason += sectan::detail::message("; but ", best.residual_spans, " significant spans remain in its residual", residual_where,
+                                            ": the explanation is incomplete (an effect outside the catalogue, or a confound)");
+}
+
 [[nodiscard]] inline diagnosis diagnose(const nominal_model& m, const trial_data& data, const effect_registry& registry,
                                         const diagnose_options& opt = {}) {
     diagnosis d;
@@ -273,40 +315,7 @@ inline bool better(const candidate_result& a, const candidate_result& b) {
     d.candidates = std::move(results);
 
     // 4. Verdict.
-    auto& v = d.verdict;
-    if (d.spans.empty()) {
-        v.status = "none";
-        v.reason = "the measurement stays within the noise threshold of the nominal envelope";
-    } else if (d.candidates.empty() || !d.candidates.front().usable) {
-        v.status = "unexplained";
-        v.reason = "no candidate effect could be fitted";
-    } else {
-        const auto& best = d.candidates.front();
-        v.shrink = best.shrink;
-        if (best.shrink < opt.explained_fraction) {
-            v.status = "unexplained";
-            v.reason = "the best candidate removes less than half of the held-out gap";
-        } else {
-            v.status = "explained";
-            v.effects = best.spec.ids();
-            const auto keys = best.spec.keys();
-            for (std::size_t q = 0; q < keys.size(); ++q) v.params[keys[q]] = best.params[q];
-            const double unit = d.noise.sigma * d.noise.sigma * d.noise.inflation();
-            for (std::size_t j = 1; j < d.candidates.size(); ++j) {
-                const auto& c = d.candidates[j];
-                if (c.usable && c.shrink >= opt.explained_fraction &&
-                    (c.heldout_rss - best.heldout_rss) / unit < opt.ambiguity_chi2)
-                    v.ambiguous_with.push_back(c.spec.ids());
-            }
-            v.reason = v.ambiguous_with.empty() ? "the best candidate removes at least half of the held-out gap"
-                                                : "explained, but other candidates fit the held-out data as well";
-            v.residual_spans = best.residual_spans;
-            if (best.residual_spans > 0)
-                v.reason += sectan::detail::message("; but ", best.residual_spans,
-                                                    " significant spans remain in its residual: the explanation is "
-                                                    "incomplete (an effect outside the catalogue, or a confound)");
-        }
-    }
+    decide_verdict(d, opt);
     return d;
 }
 

@@ -56,47 +56,6 @@ inline void predict_holdout(const nominal_model& m, const trial_data& holdout, c
 
 } // namespace detail
 
-/// The verdict from the (re)ranked candidates, with diagnose()'s rules (a copy of the end of
-/// diagnose(); keep the two in step).
-inline void decide_verdict(diagnosis& d, const diagnose_options& opt = {}) {
-    auto& v = d.verdict;
-    v = {};
-    if (d.spans.empty()) {
-        v.status = "none";
-        v.reason = "the measurement stays within the noise threshold of the nominal envelope";
-        return;
-    }
-    if (d.candidates.empty() || !d.candidates.front().usable) {
-        v.status = "unexplained";
-        v.reason = "no candidate effect could be fitted";
-        return;
-    }
-    const auto& best = d.candidates.front();
-    v.shrink = best.shrink;
-    if (best.shrink < opt.explained_fraction) {
-        v.status = "unexplained";
-        v.reason = "the best candidate removes less than half of the held-out gap";
-        return;
-    }
-    v.status = "explained";
-    v.effects = best.spec.ids();
-    const auto keys = best.spec.keys();
-    for (std::size_t q = 0; q < keys.size(); ++q) v.params[keys[q]] = best.params[q];
-    const double unit = d.noise.sigma * d.noise.sigma * d.noise.inflation();
-    for (std::size_t j = 1; j < d.candidates.size(); ++j) {
-        const auto& c = d.candidates[j];
-        if (c.usable && c.shrink >= opt.explained_fraction && (c.heldout_rss - best.heldout_rss) / unit < opt.ambiguity_chi2)
-            v.ambiguous_with.push_back(c.spec.ids());
-    }
-    v.reason = v.ambiguous_with.empty() ? "the best candidate removes at least half of the held-out gap"
-                                        : "explained, but other candidates fit the held-out data as well";
-    v.residual_spans = best.residual_spans;
-    if (best.residual_spans > 0)
-        v.reason += sectan::detail::message("; but ", best.residual_spans,
-                                            " significant spans remain in its residual (on the data file): the "
-                                            "explanation is incomplete (an effect outside the catalogue, or a confound)");
-}
-
 /// Replaces the held-out metrics of `d` (fitted on `data`) by predictions of `holdout`.
 [[nodiscard]] inline holdout_summary apply_holdout(diagnosis& d, const nominal_model& m, const trial_data& holdout,
                                                    const diagnose_options& opt = {}) {
@@ -151,7 +110,7 @@ inline void decide_verdict(diagnosis& d, const diagnose_options& opt = {}) {
     for (auto& c : d.candidates) score(c);
     for (auto& r : d.rejected_pairs) score(r.result);
     std::stable_sort(d.candidates.begin(), d.candidates.end(), detail::better);
-    decide_verdict(d, opt);
+    decide_verdict(d, opt, " (on the data file)");
     return s;
 }
 
