@@ -70,8 +70,8 @@ void run_sectan(benchmark::State& st, const P& p, const sectan::options& o, doub
 }
 
 /// A cap on CVODE's global error that only a wrong problem or wrong outputs can exceed: its error
-/// is typically 1-100x rtol times the solution's scale, but not below ~1e-4 relative at every
-/// rtol (SUNDIALS 6.4's Adams loses ~1e-5 at each restart of the ship run, see docs/benchmarks.md).
+/// is typically 1-100x rtol times the solution's scale; the floor of 1e-4 relative dates from
+/// when Adams lost ~1e-5 at each break of the ship run (fixed, see docs/benchmarks.md).
 [[nodiscard]] inline double cvode_error_cap(double rtol, double scale) {
     return (1.0 + scale) * std::min(0.5, std::max(1e3 * rtol, 1e-4));
 }

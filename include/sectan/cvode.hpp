@@ -11,7 +11,8 @@
 // ODE y' = f(t, y); `solver` keeps the CVODE memory between problems (CVodeReInit), for
 // benchmarks and for many small solves. Forcing with jumps (engine orders, sampled thrust) is
 // integrated piece by piece between its break times, with CVodeSetStopTime at each break and
-// CVodeReInit after it, so no step straddles a jump.
+// CVodeReInit after it, so no step straddles a jump; the right-hand side is evaluated only
+// strictly inside each piece, so no step sees the value after the jump either.
 //
 // Every CVODE failure is thrown as sectan::solver_error naming the CVODE function, the flag
 // (e.g. CV_TOO_MUCH_WORK) and the time reached; CVODE itself prints nothing.
@@ -136,7 +137,9 @@ public:
 
     /// Solves y' = rhs(t, y), y(t0) = y0, and returns y at `times` (>= t0, non-decreasing).
     /// `jac(t, y)` is d rhs / dy, or `no_jacobian`. `breaks` are times where rhs jumps: CVODE
-    /// stops exactly there and restarts.
+    /// stops exactly there and restarts. rhs and jac are called only at times strictly inside a
+    /// piece (CVODE's t at a piece's end, or its start, is moved one ulp inside), so the value an
+    /// rhs takes at a break never enters the piece on either side of it.
     template <class Rhs, class Jac = no_jacobian_t>
         requires std::invocable<const Rhs&, double, double>
     result integrate(const Rhs& rhs, const Jac& jac, double t0, double y0,
@@ -354,6 +357,9 @@ private:
         std::vector<int> found(cb.levels.size());
         for (std::size_t k = 0; k < ends.size(); ++k) {
             const double end = ends[k];
+            const detail::piece_times inside = detail::inside_piece(t, end);
+            cb.t_lo = inside.lo;
+            cb.t_hi = inside.hi;
             if (k > 0) add_statistics(out.stats);
             restart(t, y, o.method, k == 0 && (!s_->mem || s_->method != o.method));
             configure(cb, o, rtol, atol);

@@ -132,3 +132,82 @@ TEST_CASE("root finding reports every crossing of every level with its direction
     CHECK(r.stats.root_evals > 0);
     CHECK(std::abs(r.values[2] - std::sin(13.0)) < 1e-9);
 }
+
+TEST_CASE("Adams is as accurate as BDF across the engine orders of the ship run", "[cvode]") {
+    // CVODE's last step of a piece lands exactly on the stop time, and its corrector evaluates
+    // the right-hand side there. At a break the forcing already has the next order's value, so
+    // that step sees a jump inside the piece: BDF's error test rejects it until the step is tiny
+    // (here 178 error test failures in 6 pieces), Adams' accepts a longer one at high order and
+    // loses accuracy at every break (here 5.3e-7 m/s, with 127 failures). Sampling the
+    // right-hand side strictly inside each piece removes the jump (4.7e-9 Adams, 2.0e-8 BDF).
+    const sectan_test::ship_run ship;
+    std::vector<double> per_mass(ship.thrust.size());
+    for (std::size_t i = 0; i < per_mass.size(); ++i) per_mass[i] = ship.thrust[i] / ship.mass;
+    const sectan::forcing::piecewise_constant thrust{ship.order_times, per_mass};
+    const sectan::power_law drag{ship.d / ship.mass, 2.0};
+    const auto exact = [&](double t) { return ship.exact(t); };
+
+    for (const auto method : {sectan::cvode::lmm::bdf, sectan::cvode::lmm::adams}) {
+        const bool adams = method == sectan::cvode::lmm::adams;
+        INFO((adams ? "Adams" : "BDF"));
+        sectan::cvode::options o;
+        o.method = method;
+        o.rtol = 1e-10;
+        o.atol = 1e-12;
+        const auto times = linspace(0.0, 3600.0, 3601);
+        const auto ref = sectan::cvode::reference(drag, thrust, 0.0, ship.u0, times, o);
+        REQUIRE(ref.stats.pieces == 6);
+        CHECK(max_error(ref.values, times, exact) <= 1e-7);
+        // The jumps no longer cost error test failures: a few per piece, not ~30.
+        CHECK(ref.stats.error_test_failures <= 10 * ref.stats.pieces);
+
+        // Output times ending on a break (t = 1800, where the engine stops): the last step must
+        // still integrate the order that ends there.
+        const auto to_break = linspace(0.0, 1800.0, 181);
+        const auto r = sectan::cvode::solve(drag, thrust, 0.0, ship.u0, to_break, o);
+        CHECK(std::abs(r.back() - ship.exact(1800.0)) <= 1e-7);
+        CHECK(max_error(r, to_break, exact) <= 1e-7);
+    }
+}
+
+TEST_CASE("the right-hand side is never evaluated at a break, only strictly inside a piece", "[cvode]") {
+    // Whichever side of a jump the right-hand side assigns the break time to, CVODE integrating
+    // the piece before it must not see the value after it (and vice versa).
+    const std::vector<double> breaks{0.75, 1.5, 2.25};
+    std::vector<double> seen;
+    const auto rhs = [&](double t, double y) {
+        seen.push_back(t);
+        const double level = t < 0.75 ? 1.0 : t < 1.5 ? -2.0 : t < 2.25 ? 0.5 : 3.0;
+        return level - y;
+    };
+    const auto jac = [](double, double) { return -1.0; };
+    const std::vector<double> times{0.5, 0.75, 1.5, 2.0, 3.0};
+    for (const auto method : {sectan::cvode::lmm::bdf, sectan::cvode::lmm::adams}) {
+        seen.clear();
+        sectan::cvode::options o;
+        o.method = method;
+        o.rtol = 1e-11;
+        o.atol = 1e-13;
+        const auto r = sectan::cvode::integrate(rhs, jac, 0.0, 0.0, times, o, breaks);
+        REQUIRE(!seen.empty());
+        std::vector<double> outside;  // calls at t0, at t_end, at a break or beyond them
+        for (const double t : seen)
+            if (!(t > 0.0 && t < 3.0) || std::find(breaks.begin(), breaks.end(), t) != breaks.end())
+                outside.push_back(t);
+        INFO(seen.size() << " calls; the first outside the open pieces at t = "
+                         << (outside.empty() ? 0.0 : outside.front()));
+        CHECK(outside.empty());
+        // y' = c - y piece by piece: y = c + (y_start - c) exp(-(t - start)).
+        const auto exact = [](double t) {
+            const double starts[] = {0.0, 0.75, 1.5, 2.25}, levels[] = {1.0, -2.0, 0.5, 3.0};
+            double y = 0;
+            for (int k = 0; k < 4; ++k) {
+                const double end = k < 3 ? starts[k + 1] : INFINITY;
+                if (t <= end) return levels[k] + (y - levels[k]) * std::exp(-(t - starts[k]));
+                y = levels[k] + (y - levels[k]) * std::exp(-(end - starts[k]));
+            }
+            return y;
+        };
+        CHECK(max_error(r.values, times, exact) < 1e-9);
+    }
+}
