@@ -7,9 +7,16 @@
 #include <sectan/resistance.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <vector>
+
+#if defined(__unix__) || defined(__APPLE__)
+#include <unistd.h>
+#define SECTAN_TEST_CAPTURE_FDS 1
+#endif
 
 namespace {
 const auto example_forcing = [](double t) { return t * t + 1; };
@@ -127,3 +134,79 @@ TEST_CASE("the resistance is validated and y0 must lie in its domain", "[cvode]"
     CHECK_THROWS_WITH(sectan::cvode::solve(drag, bad_orders, 0.0, 1.0, times),
                       SECTAN_CATCH_CONTAINS("strictly increasing"));
 }
+
+#ifdef SECTAN_TEST_CAPTURE_FDS
+namespace {
+/// Runs fn with the process's stdout and stderr (file descriptors 1 and 2, which C code such as
+/// SUNDIALS writes to) sent to a temporary file, and returns what was written there.
+template <class Fn>
+std::string captured_output(Fn fn) {
+    std::fflush(stdout);
+    std::fflush(stderr);
+    std::FILE* sink = std::tmpfile();
+    REQUIRE(sink != nullptr);
+    const int saved_out = dup(1), saved_err = dup(2);
+    REQUIRE(saved_out >= 0);
+    REQUIRE(saved_err >= 0);
+    dup2(fileno(sink), 1);
+    dup2(fileno(sink), 2);
+    try {
+        fn();
+    } catch (...) {
+    }
+    std::fflush(stdout);
+    std::fflush(stderr);
+    dup2(saved_out, 1);
+    dup2(saved_err, 2);
+    close(saved_out);
+    close(saved_err);
+    std::string text;
+    std::rewind(sink);
+    for (int c = std::fgetc(sink); c != EOF; c = std::fgetc(sink)) text.push_back(static_cast<char>(c));
+    std::fclose(sink);
+    return text;
+}
+} // namespace
+
+TEST_CASE("CVODE prints nothing: errors become exceptions, warnings are switched off", "[cvode]") {
+    // The capture itself works.
+    CHECK(captured_output([] { std::fputs("seen", stderr); }) == "seen");
+
+    // Steps below roundoff before a finite-time blow-up: CVODE warns "t + h = t" (10 times) and
+    // then fails; SUNDIALS 7 sends such warnings to its logger (stdout) past the error handlers.
+    bool threw = false;
+    const auto blow_up = [](double, double y) { return y * y; };
+    const std::vector<double> past{0.5, 2.0};
+    CHECK(captured_output([&] {
+              try {
+                  (void)sectan::cvode::integrate(blow_up, sectan::cvode::no_jacobian, 0.0, 1.0, past);
+              } catch (const sectan::solver_error&) {
+                  threw = true;
+              }
+          }) == "");
+    CHECK(threw);
+
+    // A level the solution stays on: the root function is 0 at t0 and just after it, so CVODE
+    // deactivates it with the warning "some root functions are zero at t0 and remain so".
+    sectan::cvode::options o;
+    o.levels = {1.0};
+    sectan::cvode::result r;
+    const auto at_rest = [](double, double) { return 0.0; };
+    CHECK(captured_output([&] { r = sectan::cvode::integrate(at_rest, at_rest, 0.0, 1.0, past, o); }) == "");
+    REQUIRE(r.values.size() == past.size());
+    CHECK(r.values[1] == 1.0);
+
+    // A failure with an error message (CV_TOO_MUCH_WORK) is reported in the exception only.
+    o = {};
+    o.max_steps = 5;
+    std::string what;
+    CHECK(captured_output([&] {
+              try {
+                  (void)sectan::cvode::solve(drag, example_forcing, 0.0, 4.0, past, o);
+              } catch (const sectan::solver_error& e) {
+                  what = e.what();
+              }
+          }) == "");
+    CHECK(what.find("CV_TOO_MUCH_WORK") != std::string::npos);
+}
+#endif

@@ -8,7 +8,12 @@
 set(_work "${CMAKE_CURRENT_BINARY_DIR}/work")
 set(_prefix "${_work}/prefix")
 set(_driver "${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake")
+# The dependencies (Eigen, SUNDIALS, ...) are found where this build found them: its
+# CMAKE_PREFIX_PATH goes to the consumers ("|"-separated), so e.g. a build against a SUNDIALS 7
+# prefix is consumed with that SUNDIALS, not with the system's.
+string(REPLACE ";" "|" _dependency_prefixes "${CMAKE_PREFIX_PATH}")
 set(_common
+    "-DDEPENDENCY_PREFIXES=${_dependency_prefixes}"
     "-DGENERATOR=${CMAKE_GENERATOR}"
     "-DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}"
     "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}"
@@ -36,7 +41,9 @@ if(SECTAN_INSTALL)
     sectan_package_test(find_package find_package "-DPREFIX=${_prefix}")
     set_tests_properties(package.find_package PROPERTIES FIXTURES_REQUIRED sectan_installed)
     if(TARGET sectan_cvode)
-        sectan_package_test(find_package_cvode find_package_cvode "-DPREFIX=${_prefix}")
+        # The consumer must find the SUNDIALS this build was configured with.
+        sectan_package_test(find_package_cvode find_package_cvode "-DPREFIX=${_prefix}"
+            "-DEXPECTED_SUNDIALS_VERSION=${SUNDIALS_VERSION}")
         set_tests_properties(package.find_package_cvode PROPERTIES FIXTURES_REQUIRED sectan_installed)
     endif()
     if(TARGET sectan_diagnosis)

@@ -1,8 +1,10 @@
 # Driver of the package tests, run as `cmake -DMODE=... -P run_consumer.cmake`.
 #   MODE=install : BUILD_DIR, PREFIX, CMAKEDIR, CONFIG. Installs BUILD_DIR into a fresh PREFIX.
 #   MODE=consume : SOURCE_DIR, BINARY_DIR, GENERATOR, MAKE_PROGRAM, CXX_COMPILER, CXX_FLAGS,
-#                  LINKER_FLAGS, CONFIG, and PREFIX or SECTAN_SOURCE_DIR. Configures SOURCE_DIR in
-#                  a fresh BINARY_DIR, builds it and runs its ctest tests.
+#                  LINKER_FLAGS, CONFIG, and PREFIX or SECTAN_SOURCE_DIR; optionally
+#                  DEPENDENCY_PREFIXES ("|"-separated, searched after PREFIX, before the system)
+#                  and EXPECTED_SUNDIALS_VERSION (passed on as SECTAN_EXPECTED_SUNDIALS_VERSION).
+#                  Configures SOURCE_DIR in a fresh BINARY_DIR, builds it and runs its ctest tests.
 cmake_minimum_required(VERSION 3.21)
 
 function(run)
@@ -45,6 +47,26 @@ elseif(MODE STREQUAL "consume")
     endif()
     if(SECTAN_SOURCE_DIR)
         list(APPEND args "-DSECTAN_SOURCE_DIR=${SECTAN_SOURCE_DIR}")
+    endif()
+    if(EXPECTED_SUNDIALS_VERSION)
+        list(APPEND args "-DSECTAN_EXPECTED_SUNDIALS_VERSION=${EXPECTED_SUNDIALS_VERSION}")
+    endif()
+    if(DEPENDENCY_PREFIXES)
+        # The environment's CMAKE_PREFIX_PATH is searched after the variable (PREFIX) and before
+        # the system prefixes; it uses the platform's path separator.
+        if(CMAKE_HOST_WIN32)
+            string(REPLACE "|" ";" _deps "${DEPENDENCY_PREFIXES}")
+        else()
+            string(REPLACE "|" ":" _deps "${DEPENDENCY_PREFIXES}")
+        endif()
+        if(DEFINED ENV{CMAKE_PREFIX_PATH} AND NOT "$ENV{CMAKE_PREFIX_PATH}" STREQUAL "")
+            if(CMAKE_HOST_WIN32)
+                string(APPEND _deps ";$ENV{CMAKE_PREFIX_PATH}")
+            else()
+                string(APPEND _deps ":$ENV{CMAKE_PREFIX_PATH}")
+            endif()
+        endif()
+        set(ENV{CMAKE_PREFIX_PATH} "${_deps}")
     endif()
     run("${CMAKE_COMMAND}" ${args})
     run("${CMAKE_COMMAND}" --build "${BINARY_DIR}" ${config_args})

@@ -36,15 +36,16 @@ struct callbacks {
 };
 
 /// The times CVODE may call the right-hand side at while it integrates the piece [a, b], for
-/// callbacks::t_lo and t_hi: the doubles strictly inside it. The last step of a piece lands
-/// exactly on the stop time b (SUNDIALS 6.4 cuts it to (b - t_n)(1 - 4 uround), which rounds to
-/// b; 7.x steps to b itself) and its corrector evaluates the right-hand side there; at a break
-/// the forcing then already has the next piece's value (piecewise forcing is right-continuous),
-/// so the step integrates a jump. BDF's error test rejects it until the step is tiny, at the cost
-/// of dozens of failures per break; Adams' error test at high order accepts it and loses ~1e-5
-/// of accuracy per break. Clamping t one ulp inside keeps each jump out of both pieces it
-/// separates, whichever side the right-hand side assigns the break time to; for a right-hand
-/// side continuous in t the shift costs |df/dt| ulp(b), far below any tolerance.
+/// callbacks::t_lo and t_hi: the doubles strictly inside it. CVODE (6.4 and 7.x alike) cuts the
+/// step that would pass the stop time b to (b - t_n)(1 - 4 eps); t_n plus that rounds to b itself
+/// unless the step is longer than about |b| / 8, so the corrector of a piece's last step evaluates
+/// the right-hand side at t = b. At a break the forcing then already has the next piece's value
+/// (piecewise forcing is right-continuous) and the step integrates a jump: BDF's error test
+/// rejects it until the step is tiny, at the cost of dozens of failures per break; Adams' error
+/// test at high order accepts it and loses ~1e-5 of accuracy per break. Clamping t one ulp inside
+/// keeps each jump out of both pieces it separates, whichever side the right-hand side assigns
+/// the break time to; for a right-hand side continuous in t the shift costs |df/dt| ulp(b), far
+/// below any tolerance.
 struct piece_times {
     double lo, hi;
 };

@@ -12,7 +12,6 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_config.h>
 #include <sundials/sundials_context.h>
-#include <sundials/sundials_logger.h>
 #include <sundials/sundials_types.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
@@ -108,29 +107,30 @@ inline void record_message(int code, const char* /*module*/, const char* functio
         throw solver_error(sectan::detail::message("SUNContext_Create failed with flag ", flag));
     context_ptr owner(ctx);
 #if SUNDIALS_VERSION_MAJOR >= 7
-    // The default handler logs to stderr; replace it so messages end up in our exceptions, and
-    // silence the logger's error and warning streams ("" disables a stream).
-    SUNContext_ClearErrHandlers(ctx);
-    SUNContext_PushErrHandler(ctx, record_message, &sink);
-    SUNLogger logger = nullptr;
-    if (SUNContext_GetLogger(ctx, &logger) == 0 && logger != nullptr) {
-        SUNLogger_SetErrorFilename(logger, "");
-        SUNLogger_SetWarningFilename(logger, "");
-    }
+    // The default handler logs errors to stderr; replace it so messages end up in our
+    // exceptions. Warnings bypass the handlers (CVODE queues them on the context's logger, which
+    // prints them to stdout; SUNLogger_SetWarningFilename(logger, "") does not turn that off in
+    // 7.1), so silence() switches them off at their source.
+    if (SUNContext_ClearErrHandlers(ctx) != 0 || SUNContext_PushErrHandler(ctx, record_message, &sink) != 0)
+        throw solver_error("SUNContext_PushErrHandler failed (out of memory?)");
 #else
     (void)sink;  // SUNDIALS 6 attaches the handler to each CVODE memory (see silence()).
 #endif
     return owner;
 }
 
-/// Routes CVODE's diagnostics for `mem` into `sink` (SUNDIALS 6; a no-op in 7, see make_context).
+/// Routes CVODE's error messages for `mem` into `sink` (SUNDIALS 6: per memory; 7: the handler
+/// on the context, see make_context) and turns off its two warnings, "t + h = t on the next
+/// step" (CVodeSetMaxHnilWarns < 0) and "some root functions are inactive at t0"
+/// (CVodeSetNoInactiveRootWarn). Both settings survive CVodeReInit.
 inline void silence(void* mem, message_sink& sink) {
 #if SUNDIALS_VERSION_MAJOR >= 7
-    (void)mem;
     (void)sink;
 #else
     CVodeSetErrHandlerFn(mem, record_message, &sink);
 #endif
+    CVodeSetMaxHnilWarns(mem, -1);
+    CVodeSetNoInactiveRootWarn(mem);
 }
 
 } // namespace sectan::cvode::detail
