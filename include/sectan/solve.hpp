@@ -8,6 +8,7 @@
 #include <sectan/sampled_forcing.hpp>
 #include <sectan/solution.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <type_traits>
@@ -98,19 +99,35 @@ solution<T, FM> solve_once(const R& r, const FM& f, T t0, T y0, T t_end, const o
     return sol;
 }
 
-template <class T, class R, class FM>
-auto solve_model(const R& r, const FM& f, T t0, T y0, T t_end, const options& o) {
+/// The refinement loop. `give_up(sol)` is asked after each solve that misses width_tol; when it
+/// says yes, that solution is returned as it is (its max_width() > width_tol tells the caller).
+template <class T, class R, class FM, class GiveUp>
+auto refine(const R& r, const FM& f, T t0, T y0, T t_end, const options& o, GiveUp&& give_up) {
     if (!o.edges.empty()) return solve_once(r, f, t0, y0, t_end, o, T(0), T(0));
     const T tol = T(o.width_tol.value_or(1e-6));
     T target = tol * T(0.9);
     for (int k = 0;; ++k) {
         auto sol = solve_once(r, f, t0, y0, t_end, o, target, tol);
-        if (sol.max_width() <= tol) return sol;
+        if (sol.max_width() <= tol || give_up(sol)) return sol;
         if (k >= o.max_refinements)
             throw solver_error(message("width_tol = ", tol, " not reached after ", k, " refinements (certified width ", sol.max_width(),
                                        "): the forcing's band or a non-contracting resistance keeps the bracket wider"));
         target /= T(4);
     }
+}
+
+template <class T, class R, class FM>
+auto solve_model(const R& r, const FM& f, T t0, T y0, T t_end, const options& o) {
+    return refine(r, f, t0, y0, t_end, o, [](const auto&) { return false; });
+}
+
+/// The smallest contraction rate of the cells a solution used, floored at 1 / horizon: the band
+/// of a resampled forcing widens the bracket by about 2 band / this.
+template <class S, class T>
+[[nodiscard]] T contraction_rate(const S& sol, T horizon) {
+    T a = infinity<T>;
+    for (const auto& c : sol.intervals()) a = std::min(a, c.slope);
+    return std::max(a, T(1) / horizon);
 }
 
 } // namespace detail
@@ -135,11 +152,27 @@ template <class R, class F, class T>
         return detail::solve_model(r, f, t0, y0, t_end, o);
     } else {
         // Resample the callable with a band far below the width it could cause (~2 band / a).
+        // R'(y0) only guesses the contraction rate a along the bracket: it is infinite at rest
+        // for l < 1 (then the floor 1 / (t_end - t0) is used), and it can be far above the rate
+        // the bounds meet later (starting just above 0 with l < 1, slowing down with l > 1). Such
+        // a band keeps the bracket wider than width_tol however fine the partition. So when a
+        // solve misses width_tol with a band over twice what its own cells call for, the callable
+        // is resampled once with that band (narrower only: no bound is loosened).
         using std::abs;
-        const T a_ref = std::max(abs(T(r.derivative(y0))), T(1) / (t_end - t0));
-        const T tol = o.forcing_tol > 0.0 ? T(o.forcing_tol) : T(0.02) * T(o.width_tol.value_or(1e-6)) * a_ref;
+        const T horizon = t_end - t0;
+        const T a0 = abs(T(r.derivative(y0)));
+        const T a_ref = detail::is_finite(a0) ? std::max(a0, T(1) / horizon) : T(1) / horizon;
+        const T width_tol = T(o.width_tol.value_or(1e-6));
+        const T tol = o.forcing_tol > 0.0 ? T(o.forcing_tol) : T(0.02) * width_tol * a_ref;
         const forcing::sampled<T> model(f, t0, t_end, tol);
-        return detail::solve_model(r, model, t0, y0, t_end, o);
+        if (o.forcing_tol > 0.0) return detail::solve_model(r, model, t0, y0, t_end, o);
+        T needed = tol;
+        auto sol = detail::refine(r, model, t0, y0, t_end, o, [&](const auto& s) {
+            needed = T(0.02) * width_tol * detail::contraction_rate(s, horizon);
+            return needed < T(0.5) * model.max_band();
+        });
+        if (!o.edges.empty() || sol.max_width() <= width_tol) return sol;
+        return detail::solve_model(r, forcing::sampled<T>(f, t0, t_end, needed), t0, y0, t_end, o);
     }
 }
 

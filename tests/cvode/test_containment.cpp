@@ -80,11 +80,9 @@ TEST_CASE("containment campaign: the CVODE reference lies inside every bracket",
     for (const auto& [k, n] : kinds) std::cout << "  " << n << " x " << k << '\n';
 
     CHECK(outcomes[containment::status::violation] == 0);
-    // A refusal is a clear sectan::error, never a wrong bracket; violations must be 0, but one
-    // refusal class is still open (signed_power_law with l < 1 accelerating from rest: width_tol
-    // not reached after the refinements, problem 4439 of the default seed, docs/containment.md).
-    // At most 1 in 10,000 problems may refuse; every refusal is printed above with its rerun line.
-    CHECK(outcomes[containment::status::engine_error] * 10000 <= count);
+    // Every problem is valid: a refusal (a clear sectan::error, never a wrong bracket) is a bug
+    // too, printed above with its rerun line.
+    CHECK(outcomes[containment::status::engine_error] == 0);
     CHECK(outcomes[containment::status::reference_error] == 0);
     CHECK(outcomes[containment::status::reference_inexact] == 0);
     CHECK(checks > 0);

@@ -62,7 +62,7 @@ TEST_CASE("the engine-order ship run brackets the reference in adaptive mode", "
 
 TEST_CASE("campaign problems replayed by seed and index", "[cvode][property]") {
     // One problem of each adversarial family from the default seed (indices found by scanning the
-    // generator), plus every problem a campaign run has reported (none so far).
+    // generator), plus every problem a campaign run has reported (4439: refused, width_tol not reached).
     sectan::cvode::solver cv;
     const std::uint64_t seed = 20261214;
     std::vector<std::uint64_t> indices;
@@ -74,6 +74,7 @@ TEST_CASE("campaign problems replayed by seed and index", "[cvode][property]") {
             }
     }
     REQUIRE(indices.size() == 5);
+    indices.push_back(4439);
     for (const auto i : indices) {
         const auto p = containment::make_problem(seed, i);
         const auto v = containment::check(p, cv);
@@ -149,4 +150,37 @@ TEST_CASE("regression: a power sum concave from 0 up to its inflection point", "
     sectan::options o;
     o.width_tol = 0.05;
     require_contained(r, sectan::forcing::constant<double>{1.0}, 0.0, 3.0, grid(0.0, 10.0, 101), o);
+}
+
+TEST_CASE("regression: a resampled thrust ramp from rest with a concave signed power law (R'(0) infinite)",
+          "[cvode][property][regression]") {
+    // From problem 4439 (generic): "width_tol not reached after 10 refinements (certified width
+    // 5.4e-3)". The band of a resampled callable was derived from R'(y0), infinite at y0 = 0 for
+    // l < 1: the 16 initial panels were kept, with a band of 1e-2 on the ramp, and no refinement of
+    // the partition could bring the bracket below width_tol = 3.9e-4.
+    const sectan::signed_power_law<double> r{0.70945104937732673, 0.73155287108524192};
+    const auto thrust = [](double t) {
+        return 2.0322428480876922 * (1 - 0.67274699842055052 * std::tanh(6.7847002924773498 * (t + 1.8150546086145203)));
+    };
+    const double t0 = -3.7358216834444544, t_end = -0.76173487146508778;
+    sectan::options o;
+    o.width_tol = 0.00039079254247346604;
+    // At rest (R'(0) infinite: the 1 / (t_end - t0) floor is used), and just above rest, where
+    // R'(y0) is finite (2e80 at 1e-300, 135 at 1e-9) but far above the rate the bounds meet on the
+    // ramp (0.36): the engine measures that rate on its cells and resamples.
+    for (const double y0 : {0.0, 1e-300, 1e-9}) {
+        INFO("y0 = " << y0);
+        const auto sol = sectan::solve(r, thrust, t0, y0, t_end, o);
+        CHECK(sol.max_width() <= *o.width_tol);
+        require_contained(r, thrust, t0, y0, grid(t0, t_end, 61), o);
+    }
+    // The same for a convex resistance slowing down from far above its cruise speed (R'(100) = 100,
+    // 0.17 at the end): this one failed the same way.
+    const sectan::power_law<double> drag{0.5, 2.0};
+    const auto weak = [](double t) { return 0.01 * (1 + 0.5 * std::tanh(3 * (t - 20))); };
+    sectan::options p;
+    p.width_tol = 1e-4;
+    const auto sol = sectan::solve(drag, weak, 0.0, 100.0, 40.0, p);
+    CHECK(sol.max_width() <= *p.width_tol);
+    require_contained(drag, weak, 0.0, 100.0, grid(0.0, 40.0, 81), p);
 }
