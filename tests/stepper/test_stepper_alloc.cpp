@@ -113,7 +113,8 @@ TEST_CASE("fleet::step allocates nothing after prebuild", "[stepper]") {
     o.width_tol = 1e-3;
     o.anchor = 1.0;
     Eigen::ArrayXd y0 = Eigen::ArrayXd::LinSpaced(256, 0.2, 8.0);
-    sectan::fleet fl(sectan::power_law{7.9e-5, 2.0}, y0, o);
+    const auto layout = GENERATE(sectan::fleet_layout::per_ship, sectan::fleet_layout::per_cell);
+    sectan::fleet<double, sectan::power_law<double>> fl(sectan::power_law{7.9e-5, 2.0}, y0, o, 0.0, layout);
     fl.prebuild(0.0, 10.0);
     Eigen::ArrayXd f(256);
     const long before = allocations.load();

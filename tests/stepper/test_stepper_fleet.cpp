@@ -4,7 +4,7 @@
 // the cases below cover fleet sizes around the block size, ships that hold on an edge (sliding
 // mode) or on the domain floor, crossings every step, a partition that grows while stepping, a
 // change of dt, negative speeds (signed_power_law), the three floating-point types, and bad input
-// leaving the fleet untouched.
+// leaving the fleet untouched, each with both layouts of the step factors (per ship, per cell).
 #include "sectan_catch.hpp"
 
 #include <sectan/sectan.hpp> // first: the core before the stepping headers
@@ -31,12 +31,16 @@ struct outcome {
 
 /// Steps a fleet and N steppers (same resistance, y0, options) with forcing(k, i) and dt(k), and
 /// counts the ship-steps where either bound differs in any bit. Steppers see exactly what the
-/// fleet's ship i sees.
+/// fleet's ship i sees. Runs once per layout of the fleet (a Catch GENERATE inside).
 template <class T, class R>
 outcome compare(const R& r, const Eigen::Array<T, Eigen::Dynamic, 1>& y0, const sectan::options& o, int steps,
                 const std::function<T(int, int)>& forcing, const std::function<T(int)>& dt, bool prebuild = true,
                 const std::type_identity_t<std::function<void(const sectan::stepper<T, R>&)>>& observe = {}) {
-    sectan::fleet<T, R> fl(r, y0, o);
+    // Both layouts of the step factors, whatever the fleet size.
+    const auto layout = GENERATE(sectan::fleet_layout::per_ship, sectan::fleet_layout::per_cell);
+    CAPTURE(layout == sectan::fleet_layout::per_cell ? "per_cell" : "per_ship");
+    sectan::fleet<T, R> fl(r, y0, o, T(0), layout);
+    CHECK(fl.layout() == layout);
     std::vector<sectan::stepper<T, R>> ships;
     for (Eigen::Index i = 0; i < y0.size(); ++i) ships.emplace_back(r, y0(i), o);
     if (prebuild) {
@@ -254,4 +258,14 @@ TEST_CASE("fleet: a non-finite forcing anywhere leaves every ship untouched", "[
     for (int k = 0; k < 10; ++k) fl.step(0.1, f);
     CHECK((fl.lower() == ref.lower()).all());
     CHECK((fl.upper() == ref.upper()).all());
+}
+
+TEST_CASE("fleet: the automatic layout is per ship up to per_ship_limit ships, per cell above", "[stepper]") {
+    using fleet_t = sectan::fleet<double, sectan::power_law<double>>;
+    sectan::options o;
+    o.width_tol = 1e-3;
+    const sectan::power_law<double> r{d_per_m, 2.0};
+    CHECK(fleet_t(r, Eigen::ArrayXd::Constant(fleet_t::per_ship_limit, 3.0), o).layout() == sectan::fleet_layout::per_ship);
+    CHECK(fleet_t(r, Eigen::ArrayXd::Constant(fleet_t::per_ship_limit + 1, 3.0), o).layout() == sectan::fleet_layout::per_cell);
+    CHECK(fleet_t(r, Eigen::ArrayXd::Constant(5, 3.0), o, 0.0, sectan::fleet_layout::per_cell).layout() == sectan::fleet_layout::per_cell);
 }
