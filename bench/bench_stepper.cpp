@@ -9,6 +9,10 @@
 //   crossing: explicit 0.25 m/s edges, every ship 1e-4 m/s below an edge, thrust alternating
 //             above and below the balance each step, so every bound crosses an edge every step
 //   orders:   ships at random speeds approaching the balance of random thrust levels (a mix)
+//   steady_1M: steady with 2^20 ships (fleet and Euler only): the fleet's state no longer fits in
+//             the caches, the regime of the per-cell layout (fleet_layout::automatic picks it)
+// Variants fleet_per_ship / fleet_per_cell force a layout of the fleet's step factors (fleet picks
+// one by the number of ships, see fleet::per_ship_limit).
 // Counters: time_per_ship_step (CPU s, 15.2n = 15.2 ns), items_per_second (ship-steps/s),
 // slow_fraction (fleet bounds that took the scalar path).
 // Results are checked after the timed loop: widths, order of the bounds, fleet == steppers.
@@ -103,9 +107,9 @@ void bm_stepper(benchmark::State& st, ships::kind k) {
     set_counters(st, static_cast<double>(step) * s.n);
 }
 
-void bm_fleet(benchmark::State& st, ships::kind k) {
+void bm_fleet(benchmark::State& st, ships::kind k, sectan::fleet_layout layout) {
     const ships s(k, static_cast<int>(st.range(0)));
-    fleet_t fl(s.r, s.u0, s.o);
+    fleet_t fl(s.r, s.u0, s.o, 0.0, layout);
     fl.prebuild(0.0, 20.0);
     int step = 0;
     double slow = 0;
@@ -148,12 +152,23 @@ void bm_euler(benchmark::State& st, ships::kind k) {
 }
 
 void add(const sectan_bench::config& c) {
+    using sectan::fleet_layout;
     for (auto k : {ships::kind::steady, ships::kind::crossing, ships::kind::orders}) {
         const std::string name = ships(k, 1).name();
         sectan_bench::finish(benchmark::RegisterBenchmark(("stepper/single/" + name).c_str(), bm_stepper, k), c)->Arg(10000);
-        sectan_bench::finish(benchmark::RegisterBenchmark(("stepper/fleet/" + name).c_str(), bm_fleet, k), c)->Arg(10000);
+        sectan_bench::finish(benchmark::RegisterBenchmark(("stepper/fleet/" + name).c_str(), bm_fleet, k, fleet_layout::automatic), c)->Arg(10000);
+        if (k == ships::kind::steady)
+            sectan_bench::finish(benchmark::RegisterBenchmark(("stepper/fleet_per_cell/" + name).c_str(), bm_fleet, k, fleet_layout::per_cell), c)
+                ->Arg(10000);
         sectan_bench::finish(benchmark::RegisterBenchmark(("stepper/euler/" + name).c_str(), bm_euler, k), c)->Arg(10000);
     }
+    // A fleet too large for the caches: 2^20 ships, the fleet's default (per-cell) layout and the
+    // per-ship one, next to Euler over the same ships.
+    const int large = 1 << 20;
+    sectan_bench::finish(benchmark::RegisterBenchmark("stepper/fleet/steady_1M", bm_fleet, ships::kind::steady, fleet_layout::automatic), c)->Arg(large);
+    sectan_bench::finish(benchmark::RegisterBenchmark("stepper/fleet_per_ship/steady_1M", bm_fleet, ships::kind::steady, fleet_layout::per_ship), c)
+        ->Arg(large);
+    sectan_bench::finish(benchmark::RegisterBenchmark("stepper/euler/steady_1M", bm_euler, ships::kind::steady), c)->Arg(large);
 }
 
 } // namespace
