@@ -7,24 +7,29 @@
 // A step runs block by block (fleet::block ships each). Pass 1 over a block is one branch-free
 // loop the compiler vectorises (detail::fleet_fast_pass): for both bounds of every ship it applies
 // the closed form and the outward rounding of tracker::try_constant_step, term for term, with the
-// step factors of the bound's cell (decay, its integral, the line's shift, the switching levels)
-// read from per-ship arrays. It writes every result in place, keeps the values it overwrote in a
-// block-sized scratch, and flags the ships whose end value is not strictly between the levels of
-// either bound. Pass 2 restores the flagged ships of that block and runs exactly what
-// stepper::step runs (try_constant_step, then the full crossing logic), so a fleet gives bit for
-// bit the results of N single steppers. Bounds that hold on an edge or sit in the cell at the
-// bottom of the domain get levels (-inf, +inf) in pass 1: always flagged, always scalar.
+// step factors of the bound's cell (decay, its integral, the line's shift, the switching levels).
+// It writes every result in place, keeps the values it overwrote in a block-sized scratch, and
+// flags the ships whose end value is not strictly between the levels of either bound. Pass 2
+// restores the flagged ships of that block and runs exactly what stepper::step runs
+// (try_constant_step, then the full crossing logic), so a fleet gives bit for bit the results of
+// N single steppers. Bounds that hold on an edge or sit in the cell at the bottom of the domain
+// get levels (-inf, +inf) in pass 1: always flagged, always scalar.
 //
 // The step factors depend only on the cell and dt: they are computed once per cell (for the
-// current dt) and copied to a ship when it enters a cell, so no ship computes an exponential.
+// current dt) into a table. Pass 1 reads them either from a copy per ship (fleet_layout::per_ship:
+// contiguous loads, 112 bytes a ship; best while that fits in the cache) or through a 4-byte cell
+// index per bound (fleet_layout::per_cell: gathered loads, 8 bytes a ship; best for large fleets).
+// docs/benchmarks.md ("Stepper and fleet benchmarks") has the measurements behind both.
 #pragma once
 
 #include <sectan/stepper.hpp>
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <array>
 #include <bit>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -430,5 +435,7 @@ private:
 
 template <class R, class Derived>
 fleet(R, const Eigen::ArrayBase<Derived>&, const options&) -> fleet<typename Derived::Scalar, R>;
+template <class R, class Derived>
+fleet(R, const Eigen::ArrayBase<Derived>&, const options&, typename Derived::Scalar, fleet_layout) -> fleet<typename Derived::Scalar, R>;
 
 } // namespace sectan
