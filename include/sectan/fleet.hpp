@@ -332,7 +332,7 @@ private:
             table_[t_up][0] = -detail::infinity<T>;
             table_[t_down][0] = detail::infinity<T>;
         }
-        if (first < table_first_) { // cells appeared below: every slot moves up
+        if (first < table_first_) { // cells appeared below: every slot moves up (O(ships) per_cell; prebuild avoids it)
             const auto added = static_cast<std::size_t>(table_first_ - first);
             for (auto& v : table_) v.insert(v.begin() + 1, added, T(0));
             for (int k = first; k < table_first_; ++k) fill_slot(static_cast<std::size_t>(1 + k - first), k);
