@@ -30,7 +30,7 @@ namespace detail {
 /// Y in [lo, hi] with R'(Y) = a: the resistance's closed form when it has one, otherwise a
 /// bracketing root finder on R' - a (R' is monotone on an interval of definite curvature).
 template <class T, class R>
-[[nodiscard]] T find_tangent_point(const R& r, T a, T lo, T hi) {
+[[nodiscard]] T find_tangent_point(const R& r, T a, T lo, T hi, bool nearest_end_ok = false) {
     if constexpr (requires { r.tangent_point(a, lo, hi); }) {
         const T y = T(r.tangent_point(a, lo, hi));
         if (is_finite(y) && lo <= y && y <= hi) return y;
@@ -42,6 +42,10 @@ template <class T, class R>
         if (ghi == T(0)) return hi;
         if (!is_finite(glo) && is_finite(ghi)) return bracketed_root(g, lo + (hi - lo) * T(1e-12), g(lo + (hi - lo) * T(1e-12)), hi, ghi, T(0));
         if (!is_finite(ghi) && is_finite(glo)) return bracketed_root(g, lo, glo, hi - (hi - lo) * T(1e-12), g(hi - (hi - lo) * T(1e-12)), T(0));
+        // On a narrow interval of certified curvature the rounded secant slope can fall just
+        // outside [R'(lo), R'(hi)]. A caller that needs only *some* point (a supporting line of a
+        // convex function is valid from any point) takes the end where R' is nearest a.
+        if (nearest_end_ok && is_finite(glo) && is_finite(ghi)) return abs_of(glo) <= abs_of(ghi) ? lo : hi;
         throw curvature_error(message("cannot find the tangent point on [", lo, ", ", hi, "]: R'(y) - a has the same sign (",
                                       glo, ", ", ghi, ") at both ends; the curvature there is not definite"));
     }

@@ -297,3 +297,38 @@ TEST_CASE("regression BUG 5: signed_power_law with l < 1 accelerating through 0 
     CHECK(sol.upper(3.6) >= sol.lower(3.6));
     CHECK(sol.upper(3.6) > 0.9 * y_star);
 }
+
+TEST_CASE("constant forcing: the closed-form crossing times equal the general search's and the analytic ones", "[core]") {
+    // Under constant forcing a bound y' = g - a y moves monotonically to g/a, so the engine takes
+    // its crossing time from log1p in closed form; forcing::linear with slope 0 is the same forcing
+    // without piece_value(), which goes through the general Newton-and-enclosure search.
+    const sectan::power_law r{2.6e4 / 6e7, 2.0}; // the ship of the benchmarks, unit mass
+    const double thrust = 1.6e6 / 6e7;
+    const auto closed = sectan::solve(r, sectan::forcing::constant<double>{thrust}, 0.0, 0.0, 1800.0, tol(1e-4));
+    const auto general = sectan::solve(r, sectan::forcing::linear<double>{thrust, 0.0}, 0.0, 0.0, 1800.0, tol(1e-4));
+    REQUIRE(closed.switches().size() == general.switches().size());
+    REQUIRE(closed.switches().size() > 20);
+    for (std::size_t i = 0; i < closed.switches().size(); ++i) {
+        const auto& c = closed.switches()[i];
+        const auto& g = general.switches()[i];
+        INFO("switch " << i << " at t = " << c.t);
+        CHECK(c.which == g.which);
+        CHECK(c.to_cell == g.to_cell);
+        CHECK_THAT(c.t, WithinAbs(g.t, 1e-9 * (1 + std::abs(g.t))));
+    }
+    // Each moving segment ends where its own linear ODE reaches the level it crossed:
+    // t = t_s + log((y_s - y_eq) / (y_e - y_eq)) / a with y_eq = (F - intercept) / a.
+    for (const auto b : {sectan::bound::lower, sectan::bound::upper}) {
+        const auto& segs = closed.segments(b);
+        for (std::size_t i = 0; i + 1 < segs.size(); ++i) {
+            const auto& s = segs[i];
+            if (s.kind != sectan::motion::moving || !(s.y_end > s.y_start) || !(s.slope > 0)) continue; // a = 0: y is linear in t
+            const double y_eq = (thrust - s.intercept) / s.slope;
+            const double t = s.t_start + std::log((s.y_start - y_eq) / (s.y_end - y_eq)) / s.slope;
+            INFO("segment " << i << " [" << s.t_start << ", " << s.t_end << "]");
+            CHECK_THAT(s.t_end, WithinAbs(t, 1e-6 * (s.t_end - s.t_start) + 1e-9));
+        }
+    }
+    CHECK(closed.max_width() <= 1e-4);
+    CHECK_THAT(closed.max_width(), WithinRel(general.max_width(), 1e-6));
+}

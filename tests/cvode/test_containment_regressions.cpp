@@ -62,7 +62,9 @@ TEST_CASE("the engine-order ship run brackets the reference in adaptive mode", "
 
 TEST_CASE("campaign problems replayed by seed and index", "[cvode][property]") {
     // One problem of each adversarial family from the default seed (indices found by scanning the
-    // generator), plus every problem a campaign run has reported (4439: refused, width_tol not reached).
+    // generator), plus every problem a campaign run has reported (4439: refused, width_tol not
+    // reached; 191811 ... 369332: power_sum cells a few 1e-6 wide whose rounded secant slope fell
+    // outside [R'(lo), R'(hi)], "cannot find the tangent point", in the 1,000,000-problem run).
     sectan::cvode::solver cv;
     const std::uint64_t seed = 20261214;
     std::vector<std::uint64_t> indices;
@@ -74,7 +76,7 @@ TEST_CASE("campaign problems replayed by seed and index", "[cvode][property]") {
             }
     }
     REQUIRE(indices.size() == 5);
-    indices.push_back(4439);
+    for (const std::uint64_t i : {4439, 191811, 205418, 341059, 349137, 369332}) indices.push_back(i);
     for (const auto i : indices) {
         const auto p = containment::make_problem(seed, i);
         const auto v = containment::check(p, cv);

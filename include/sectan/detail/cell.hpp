@@ -72,7 +72,7 @@ template <class T, class R>
     // Minimum (convex) or maximum (concave) of g at the tangent point, bounded safely: for convex
     // g, g(y) >= g(Y) + g'(Y) (y - Y) for every y, whatever the error in Y.
     auto tangent_extreme = [&](bool convex) {
-        const T y = find_tangent_point(r, a, lo, hi);
+        const T y = find_tangent_point(r, a, lo, hi, /*nearest_end_ok*/ true);
         const T gy = g(y), dg = T(r.derivative(y)) - a;
         const T e1 = gy + dg * (ys[0] - y), e2 = gy + dg * (ys[3] - y);
         return convex ? std::min({e1, e2, gmin}) : std::max({e1, e2, gmax});
