@@ -7,3 +7,7 @@ sectan_add_test(test_core_engine SOURCES test_engine.cpp LABELS core)
 sectan_add_test(test_core_forcing SOURCES test_forcing.cpp LABELS core)
 sectan_add_test(test_core_errors SOURCES test_errors.cpp LABELS core)
 sectan_add_test(test_core_property SOURCES test_property.cpp LABELS core property TIMEOUT 600)
+# Autodiff scalars through solve and stepper (ceres::Jet, header-only use of Ceres).
+if(TARGET Ceres::ceres)
+    sectan_add_test(test_core_jet SOURCES test_jet.cpp LIBRARIES Ceres::ceres LABELS core)
+endif()
