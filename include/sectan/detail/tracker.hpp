@@ -35,7 +35,6 @@ concept piecewise_constant_forcing = requires(const F& f, T t) {
 /// y(t) for y' = f(t) + shift - a*y, y(tk) = yk, in local time.
 template <class T, class F>
 [[nodiscard]] inline T closed_form(const F& f, T tk, T yk, T a, T shift, T t) {
-    using std::exp;
     const T tau = t - tk;
     if constexpr (piecewise_constant_forcing<F, T>) {
         const auto [e, i0] = decay_and_integral(a, tau);
@@ -106,7 +105,6 @@ public:
     /// Returns false (state untouched) when the slow path must run.
     [[nodiscard]] bool try_constant_step(T dt, T force, step_cache& c) noexcept {
         using std::abs;
-        using std::exp;
         if (holding_) return false;
         if (c.cell != cell_ || c.dt != dt) {
             const cell<T>& k = part_->at(cell_);
@@ -214,7 +212,6 @@ private:
     template <class F, class Raw>
     [[nodiscard]] hit first_crossing(const F& f, Raw&& raw, T a, T shift, T t_s, T y_s, T t_w, T up, T dn, T eta) const {
         using std::abs;
-        using std::exp;
         if constexpr (piecewise_constant_forcing<F, T>) {
             if (const auto h = constant_crossing(f, raw, a, shift, t_s, y_s, t_w, up, dn, eta)) return *h;
         }
@@ -231,7 +228,7 @@ private:
             const slab s = stack[--top];
             const T y2 = raw(s.t2);
             const T dt = s.t2 - s.t1;
-            const T e = exp(-a * dt), i0 = decay_integral(a, dt);
+            const auto [e, i0] = decay_and_integral(a, dt);
             const range<T> g = f.range_on(s.t1, s.t2) + shift;
             check_range(g, s.t1, s.t2);
             const T lo_end = s.y1 * e + g.lo * i0, hi_end = s.y1 * e + g.hi * i0;

@@ -60,7 +60,6 @@ private:
 
     /// Enclosure of a moving segment's values on [t1, t2] (see tracker.hpp for why it holds).
     [[nodiscard]] range<T> enclose(const segment<T>& s, T y1, T y2, T t1, T t2, T shift) const {
-        using std::exp;
         const T dt = t2 - t1, a = s.slope;
         const range<T> g = f_.range_on(t1, t2) + shift;
         const auto [e, i0] = decay_and_integral(a, dt);
