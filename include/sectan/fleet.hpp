@@ -439,3 +439,7 @@ template <class R, class Derived>
 fleet(R, const Eigen::ArrayBase<Derived>&, const options&, typename Derived::Scalar, fleet_layout) -> fleet<typename Derived::Scalar, R>;
 
 } // namespace sectan
+
+// Local to this header: do not leak the helper macros into user code.
+#undef SECTAN_RESTRICT
+#undef SECTAN_UNROLL4
