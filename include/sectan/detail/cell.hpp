@@ -34,7 +34,46 @@ struct cell {
     }
     [[nodiscard]] T level_up() const noexcept { return hi + pad_hi / T(2); }
     [[nodiscard]] T level_down() const noexcept { return lo - pad_lo / T(2); }
+    /// Where the cell's lines are valid: every value a bound moving in the cell takes.
+    [[nodiscard]] constexpr T padded_lo() const noexcept { return lo - pad_lo; }
+    [[nodiscard]] constexpr T padded_hi() const noexcept { return hi + pad_hi; }
 };
+
+/// What a step of length dt under constant forcing F needs in a cell: a bound that starts in
+/// [y_min, y_max] (the padded cell) ends at y e + (F i0 + k), k_lower for the lower bound and
+/// k_upper for the upper one, with the outward rounding folded into k (constant_step_allowance:
+/// valid whenever the end value lies strictly between the levels dn and up, i.e. no crossing).
+/// Depends on the cell and dt only.
+template <class T>
+struct constant_step {
+    T decay, integral, k_lower, k_upper, up, dn, y_min, y_max;
+    [[nodiscard]] constexpr T k(bound b) const noexcept { return b == bound::lower ? k_lower : k_upper; }
+};
+/// The outward allowance of a constant step that starts at y_s in cell c (a start outside the
+/// padded cell widens the interval): constant_step_allowance. A caller that knows F passes
+/// |F| i0: beyond twice constant_step_force_term (never, when the end value lies in the cell)
+/// its share is added explicitly.
+template <class T>
+[[nodiscard]] T constant_step_rounding(const cell<T>& c, T y_s, T e, T i0, T abs_shift, T abs_force_i0 = T(0)) noexcept {
+    using std::abs;
+    const T y_min = std::min(c.padded_lo(), y_s), y_max = std::max(c.padded_hi(), y_s);
+    const T m = std::max(abs(y_min), abs(y_max)), w = y_max - y_min;
+    const T allowance = constant_step_allowance(m, w, e, i0, abs_shift);
+    if (abs_force_i0 > T(2) * constant_step_force_term(m, w, e, i0, abs_shift)) return allowance + T(32) * unit_roundoff<T> * abs_force_i0;
+    return allowance;
+}
+template <class T>
+[[nodiscard]] constant_step<T> constant_step_of(const cell<T>& c, T dt) noexcept {
+    using std::abs;
+    const auto [e, i0] = decay_and_integral(c.slope, dt);
+    const T lo = c.padded_lo(); // a start inside the padded cell
+    // As run_moving forms it: shift i0 + sg rounding, with shift = -intercept.
+    auto k = [&](bound b, T sg) {
+        const T shift = -c.intercept(b);
+        return shift * i0 + sg * constant_step_rounding(c, lo, e, i0, abs(shift));
+    };
+    return {e, i0, k(bound::lower, T(-1)), k(bound::upper, T(1)), c.level_up(), c.level_down(), lo, c.padded_hi()};
+}
 
 /// Relative padding of a cell: far above the rounding of the closed forms, far below any
 /// tolerance a user would ask for.

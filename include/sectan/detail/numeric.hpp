@@ -120,6 +120,28 @@ template <class T>
     return T(32) * unit_roundoff<T> * (abs(y_s) * std::max(T(1), e) + (g_max + abs(shift)) * i0) + std::numeric_limits<T>::min();
 }
 
+/// Outward allowance for the constant-forcing step y_e = y_s e + (F i0 + (shift i0 +- allowance))
+/// of a bound that starts and ends in an interval [y_min, y_max] (width w, within [-m, m]),
+/// whatever F is: it depends on the interval and the step only, so a stepper folds it into the
+/// constant term once per cell and pays no rounding work per step. Why it holds: the rounding
+/// errors of y_s e, F i0, the sums, and of e and i0 themselves are a few ulps of m max(1, e),
+/// |F| i0 and |shift| i0; and |F i0| = |y_e - y_s e - shift i0| <= w + m |1 - e| + |shift| i0
+/// (constant_step_force_term; up to a few ulps) because both ends lie in the interval.
+/// run_moving checks that bound and adds 32 u |F| i0 when it fails. 32 u of each term is a wide
+/// margin, as in rounding_allowance. Non-decreasing in the step length (max(1, e), |1 - e| and i0
+/// are), so a segment's allowance at its end also covers the closed form at every time inside it.
+template <class T>
+[[nodiscard]] inline T constant_step_force_term(T m, T w, T e, T i0, T abs_shift) noexcept {
+    using std::abs;
+    return w + m * abs(T(1) - e) + abs_shift * i0;
+}
+template <class T>
+[[nodiscard]] inline T constant_step_allowance(T m, T w, T e, T i0, T abs_shift) noexcept {
+    const T e1 = std::max(T(1), e);
+    return T(32) * unit_roundoff<T> * (m * e1 + constant_step_force_term(m, w, e, i0, abs_shift) + abs_shift * i0) +
+           std::numeric_limits<T>::min();
+}
+
 /// 1/k! for k <= 20, from a table (exact to rounding: the factorials are exact in double).
 template <class T>
 [[nodiscard]] inline T reciprocal_factorial(int k) noexcept {

@@ -93,36 +93,31 @@ public:
     /// Re-seats the bound at (t, y) in cell k, moving (after a change of resistance).
     void reseat(T t, T y, int k) noexcept { load({t, y, k, 0, 0, false, false}); }
 
-    /// What a constant-forcing step of length dt costs once the active line is known: the decay
-    /// factor and its integral. Reused while the cell and dt stay the same.
+    /// What a constant-forcing step of length dt needs once the active line is known
+    /// (constant_step: decay, its integral, the outward constant term, the levels). Reused while
+    /// the cell and dt stay the same.
     struct step_cache {
         int cell = -1 << 30;
         T dt = T(-1);
-        T decay = T(0), integral = T(0), shift = T(0), up = T(0), dn = T(0);
+        T decay = T(0), integral = T(0), k = T(0), up = T(0), dn = T(0), y_min = T(0), y_max = T(0);
     };
     /// The O(1) path of a step under constant forcing: the solution of a linear autonomous ODE is
     /// monotone, so no crossing happened iff the end value lies strictly between the levels.
+    /// Three multiplies and adds and two compares: the outward rounding is folded into c.k (the
+    /// allowance holds for any forcing once start and end lie in the cell, constant_step_allowance).
     /// Returns false (state untouched) when the slow path must run.
     [[nodiscard]] bool try_constant_step(T dt, T force, step_cache& c) noexcept {
-        using std::abs;
         if (holding_) return false;
         if (c.cell != cell_ || c.dt != dt) {
-            const cell<T>& k = part_->at(cell_);
             if (!part_->has_below(cell_)) return false; // the domain floor needs the full logic
-            c.cell = cell_;
-            c.dt = dt;
-            const auto [e, i0] = decay_and_integral(k.slope, dt);
-            c.decay = e;
-            c.integral = i0;
-            c.shift = -k.intercept(side_);
-            c.up = k.level_up();
-            c.dn = k.level_down();
+            const constant_step<T> k = constant_step_of(part_->at(cell_), dt);
+            c = {cell_, dt, k.decay, k.integral, k.k(side_), k.up, k.dn, k.y_min, k.y_max};
         }
-        // Exactly the arithmetic of closed_form and rounding_of, so a stepper equals solve.
-        const T y = y_ * c.decay + (force + c.shift) * c.integral;
+        if (!(y_ >= c.y_min && y_ <= c.y_max)) return false; // the allowance assumes a start in the cell
+        // Exactly the arithmetic of run_moving under constant forcing, so a stepper equals solve.
+        const T y = y_ * c.decay + (force * c.integral + c.k);
         if (!(y < c.up && y > c.dn)) return false;
-        const T rounding = rounding_allowance(y_, c.decay, abs(force + c.shift), c.shift, c.integral);
-        y_ = y + sgn() * rounding;
+        y_ = y;
         t_ += dt;
         return true;
     }
@@ -182,13 +177,24 @@ private:
         auto raw = [&](T t) { return closed_form(f, t_s, y_s, a, shift, t); };
         const hit h = first_crossing(f, raw, a, shift, t_s, y_s, t_w, up, dn, eta);
         const T t_e = h.found ? h.t : t_w;
-        const T y_raw = h.found ? h.y : raw(t_w);
-        if (!is_finite(y_raw) || detail::abs_of(y_raw) > T(1e250))
-            throw blow_up_error(message("the ", side_ == bound::lower ? "lower" : "upper", " bound reached y = ", y_raw, " at t = ", t_e,
+        T y_end, rounding;
+        if constexpr (piecewise_constant_forcing<F, T>) {
+            // The allowance of a constant step depends on the cell and the step length only, so
+            // the end value is the one try_constant_step computes from its cached factors.
+            using std::abs;
+            const auto [e, i0] = decay_and_integral(a, t_e - t_s);
+            const T force = T(f.piece_value(t_s));
+            rounding = constant_step_rounding(c, y_s, e, i0, abs(shift), abs(force) * i0);
+            y_end = h.found ? h.y + sgn() * rounding : y_s * e + (force * i0 + (shift * i0 + sgn() * rounding));
+        } else {
+            rounding = rounding_of(f, a, shift, t_s, y_s, t_e);
+            y_end = (h.found ? h.y : raw(t_w)) + sgn() * rounding;
+        }
+        if (!is_finite(y_end) || detail::abs_of(y_end) > T(1e250))
+            throw blow_up_error(message("the ", side_ == bound::lower ? "lower" : "upper", " bound reached y = ", y_end, " at t = ", t_e,
                                         ": finite-time blow-up"));
-        const T rounding = rounding_of(f, a, shift, t_s, y_s, t_e);
         t_ = t_e;
-        y_ = y_raw + sgn() * rounding;
+        y_ = y_end;
         push_segment({t_s, t_e, y_s, y_, a, c.intercept(side_), c.lo, c.hi, rounding, motion::moving, cell_});
         if (!h.found) return;
         if (h.dir > 0) {
