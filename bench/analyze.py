@@ -331,6 +331,18 @@ def main():
                 md.append(f"| {sc} | {r['variant']} | {fmt(ips)} | {1e9 / ips:.1f} | {fmt(slower)} | "
                           f"{'yes' if ips >= 5e7 else 'no'} | {'n/a' if r['variant'] == 'euler' or slower is None else ('yes' if slower <= 4 else 'no')} |")
         md.append("")
+    paired = [r for r in rows if r["group"] == "stepper" and r["variant"] == "paired" and not r["failed"] and "x_euler" in r["extra"]]
+    if paired:
+        md.append("\nPaired rounds (`stepper/paired/*`: a fleet step and an Euler sweep over the same ships timed in every "
+                  "iteration; the fastest round of each, so noise hits both alike):\n")
+        md.append("| scenario | fleet ns per ship-step | Euler ns | x Euler (fastest rounds) | x Euler (total times) | within 4x Euler |")
+        md.append("|---|---|---|---|---|---|")
+        for r in sorted(paired, key=lambda r: r["value"]):
+            x = r["extra"]
+            summary.setdefault("stepper", {})[f"{r['value']}/paired"] = {"x_euler": x["x_euler"], "x_euler_mean": x.get("x_euler_mean")}
+            md.append(f"| {r['value']} | {x['fleet_ns']:.2f} | {x['euler_ns']:.2f} | {x['x_euler']:.2f} | {fmt(x.get('x_euler_mean'))} | "
+                      f"{'yes' if x['x_euler'] <= 4 else 'no'} |")
+        md.append("")
 
     # ---- anything else: a generic table with every counter
     known = set(ACCURACY_GROUPS) | {"scaling_segments", "scaling_horizon", "scaling_outputs", "evaluation", "stepper"}

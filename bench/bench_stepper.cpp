@@ -13,6 +13,10 @@
 //             the caches, the regime of the per-cell layout (fleet_layout::automatic picks it)
 // Variants fleet_per_ship / fleet_per_cell force a layout of the fleet's step factors (fleet picks
 // one by the number of ships, see fleet::per_ship_limit).
+// paired/steady, paired/steady_1M: one fleet step and one Euler sweep over the same ships in every
+// iteration, each timed on its own, so machine noise hits both alike; counters fleet_ns and
+// euler_ns (the fastest round of each, ns per ship-step) and x_euler (their ratio) and
+// x_euler_mean (ratio of the total times).
 // Counters: time_per_ship_step (CPU s, 15.2n = 15.2 ns), items_per_second (ship-steps/s),
 // slow_fraction (fleet bounds that took the scalar path).
 // Results are checked after the timed loop: widths, order of the bounds, fleet == steppers.
@@ -23,6 +27,8 @@
 #include <sectan/ship/hulls.hpp>
 #include <sectan/stepper.hpp>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <random>
 #include <string>
@@ -151,6 +157,39 @@ void bm_euler(benchmark::State& st, ships::kind k) {
     set_counters(st, static_cast<double>(step) * s.n);
 }
 
+void bm_paired(benchmark::State& st) {
+    const ships s(ships::kind::steady, static_cast<int>(st.range(0)));
+    fleet_t fl(s.r, s.u0, s.o);
+    fl.prebuild(0.0, 20.0);
+    std::vector<double> u(s.u0.data(), s.u0.data() + s.n);
+    const double d = s.r.d;
+    const double* f = s.f_a.data();
+    using clock = std::chrono::steady_clock;
+    double fleet_min = 1e300, euler_min = 1e300, fleet_sum = 0, euler_sum = 0;
+    for (auto _ : st) {
+        const auto t0 = clock::now();
+        fl.step(dt, s.f_a);
+        const auto t1 = clock::now();
+        for (int i = 0; i < s.n; ++i) u[static_cast<std::size_t>(i)] += dt * (f[i] - d * u[static_cast<std::size_t>(i)] * u[static_cast<std::size_t>(i)]);
+        benchmark::DoNotOptimize(u.data());
+        benchmark::ClobberMemory();
+        const auto t2 = clock::now();
+        const double a = std::chrono::duration<double>(t1 - t0).count(), b = std::chrono::duration<double>(t2 - t1).count();
+        fleet_min = std::min(fleet_min, a);
+        euler_min = std::min(euler_min, b);
+        fleet_sum += a;
+        euler_sum += b;
+    }
+    if (!(fl.lower() <= fl.upper()).all() || (fl.upper() - fl.lower()).maxCoeff() > *s.o.width_tol) {
+        sectan_bench::fail(st, "paired: a bracket is inverted or wider than width_tol");
+        return;
+    }
+    st.counters["fleet_ns"] = 1e9 * fleet_min / s.n;
+    st.counters["euler_ns"] = 1e9 * euler_min / s.n;
+    st.counters["x_euler"] = fleet_min / euler_min;
+    st.counters["x_euler_mean"] = fleet_sum / euler_sum;
+}
+
 void add(const sectan_bench::config& c) {
     using sectan::fleet_layout;
     for (auto k : {ships::kind::steady, ships::kind::crossing, ships::kind::orders}) {
@@ -169,6 +208,8 @@ void add(const sectan_bench::config& c) {
     sectan_bench::finish(benchmark::RegisterBenchmark("stepper/fleet_per_ship/steady_1M", bm_fleet, ships::kind::steady, fleet_layout::per_ship), c)
         ->Arg(large);
     sectan_bench::finish(benchmark::RegisterBenchmark("stepper/euler/steady_1M", bm_euler, ships::kind::steady), c)->Arg(large);
+    sectan_bench::finish(benchmark::RegisterBenchmark("stepper/paired/steady", bm_paired), c)->Arg(10000);
+    sectan_bench::finish(benchmark::RegisterBenchmark("stepper/paired/steady_1M", bm_paired), c)->Arg(large);
 }
 
 } // namespace

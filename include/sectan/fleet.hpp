@@ -57,12 +57,13 @@ class fleet {
     using array = Eigen::Array<T, Eigen::Dynamic, 1>;
 
 public:
-    /// Ships per block of the step: pass 1 runs over a block, then pass 2 over its flagged ships.
+    /// Ships per block of pass 1 (the per_ship layout keeps its factors block by block).
     static constexpr int block = 128;
     /// fleet_layout::automatic picks per_ship up to this many ships: their factors (40 bytes a
-    /// ship) then stay in the cache, where contiguous loads beat gathers; above, the compact
-    /// per-cell layout reads 4 bytes of factors a ship instead (measured in docs/benchmarks.md).
-    static constexpr Eigen::Index per_ship_limit = 12000;
+    /// ship, 80 bytes a ship in all with the values) then stay in a 2 MB L2, where contiguous loads
+    /// beat gathers; above, the compact per-cell layout reads 4 bytes of factors a ship instead
+    /// (crossover measured between 24,000 and 32,000 ships, docs/benchmarks.md).
+    static constexpr Eigen::Index per_ship_limit = 24000;
 
     /// N ships of one hull at y0 (one value a ship) at time t0, sharing one partition anchored at
     /// options.anchor (default: y0(0)); a stepper built with the same options and anchor gives ship
@@ -148,6 +149,8 @@ public:
     }
 
     [[nodiscard]] T time() const noexcept { return t_; }
+    /// The bounds of every ship. The references stay valid; the arrays' data() pointers change
+    /// with every step (a step swaps the old and the new values' buffers).
     [[nodiscard]] const array& lower() const noexcept { return lo_; }
     [[nodiscard]] const array& upper() const noexcept { return hi_; }
     [[nodiscard]] array mid() const { return (lo_ + hi_) / T(2); }
@@ -209,15 +212,15 @@ private:
         const T* y_hi = hi_.data() + start;
         T* next_lo = lo_next_.data() + start;
         T* next_hi = hi_next_.data() + start;
-        auto run = [&](const auto& x) {
-            bool leaving = false;
+        auto leaving = [&](const auto& x) {
 #if SECTAN_FLEET_SSE2
             if constexpr (std::is_same_v<T, double>)
-                if (aligned_) leaving = detail::fleet_fast_pass_sse2<block, Full>(m, force, y_lo, y_hi, x, next_lo, next_hi);
-            if (!std::is_same_v<T, double> || !aligned_)
+                if (aligned_) return detail::fleet_fast_pass_sse2<block, Full>(m, force, y_lo, y_hi, x, next_lo, next_hi);
 #endif
-                leaving = detail::fleet_fast_pass<T, block, Full>(m, force, y_lo, y_hi, x, next_lo, next_hi, flag_.data());
-            if (!leaving) return;
+            return detail::fleet_fast_pass<T, block, Full>(m, force, y_lo, y_hi, x, next_lo, next_hi, flag_.data());
+        };
+        auto run = [&](const auto& x) {
+            if (!leaving(x)) return;
             for (int i = 0; i < m; ++i) // rare: find them, by the same test on the stored values
                 if (detail::fleet_leaves(x, i, next_lo[i], next_hi[i])) flagged_[static_cast<std::size_t>(flagged++)] = start + i;
         };

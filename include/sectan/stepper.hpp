@@ -5,9 +5,10 @@
 //   st.step(dt, F);                                                        // F held over the step
 //   double lo = st.lower(), hi = st.upper();
 //
-// Each bound keeps its active line; a step under constant forcing costs two multiply-adds and a
-// comparison while no edge is crossed (the decay factor for the current line and dt is cached),
-// and falls back to the full crossing logic of the engine otherwise. The partition of y is
+// Each bound keeps its active line; a step under constant forcing costs three multiplies and adds
+// and two comparisons while no edge is crossed (decay, its integral and the outward constant term
+// for the current line and dt are cached: detail::constant_step), and falls back to the full
+// crossing logic of the engine otherwise. The partition of y is
 // shared by copies of a stepper: it is append-only and path-independent (the same cells whatever
 // order they are created in), so a copy growing it cannot change what another copy sees. Prebuild
 // the speed range with prebuild() to keep every step free of allocation; growing a shared

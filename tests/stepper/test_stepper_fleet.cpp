@@ -147,6 +147,34 @@ TEST_CASE("fleet equals steppers through edge holds and crossings every step", "
     CHECK(holding > 100 * 1000); // many ships hold for many steps
 }
 
+TEST_CASE("fleet equals steppers for bounds between a switching level and its float", "[stepper]") {
+    // Pass 1 compares with the levels rounded inward to float; within ~1e-11 of an edge a bound
+    // lies between the exact level and its float. Ships start just above an edge and drift down
+    // through the lower level of their cell (or up, through the upper level of the cell below):
+    // the fleet must take the scalar path there (a float rounded the wrong way would let pass 1
+    // miss the crossing of the exact level) and still give the steppers' results bit for bit.
+    const int n = 64;
+    const sectan::power_law<double> r{0.05, 2.0};
+    sectan::options o;
+    for (double e = 0.0; e <= 12.0; e += 0.25) o.edges.push_back(e);
+    sectan::detail::partition<double, sectan::power_law<double>> part(r, o.edges, 3600.0);
+    (void)part.start(1.0, 0.0);
+    const double pad = part.at(part.locate(2.3)).pad_lo;
+    Eigen::ArrayXd y0(n);
+    std::vector<double> force(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) {
+        const bool down = i % 2 == 0;
+        const double edge = 2.25 + 0.25 * (i % 8);
+        y0(i) = edge + (down ? 1.0 : -1.0) * pad * (0.1 + 0.05 * (i % 16));
+        // Off balance by a drift of about pad / 60 per step of 0.1 s.
+        force[static_cast<std::size_t>(i)] = r.value(y0(i)) + (down ? -1.0 : 1.0) * pad / 6.0 * (1.0 + 0.1 * (i % 5));
+    }
+    const auto res = compare<double>(
+        r, y0, o, 400, [&](int, int i) { return force[static_cast<std::size_t>(i)]; }, [](int) { return 0.1; });
+    CHECK(res.mismatches == 0);
+    CHECK(res.slow > 0); // the crossings of the exact levels
+}
+
 TEST_CASE("fleet equals steppers on the domain floor and away from it", "[stepper]") {
     // R = u^2.2 (defined for u >= 0 only): ships at rest without thrust hold on the floor u = 0
     // (domain hold, in the cell at the bottom of the domain, which pass 1 leaves to the scalar
