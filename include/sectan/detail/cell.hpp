@@ -59,7 +59,8 @@ template <class T>
     const T y_min = std::min(c.padded_lo(), y_s), y_max = std::max(c.padded_hi(), y_s);
     const T m = std::max(abs(y_min), abs(y_max)), w = y_max - y_min;
     const T allowance = constant_step_allowance(m, w, e, i0, abs_shift);
-    if (abs_force_i0 > T(2) * constant_step_force_term(m, w, e, i0, abs_shift)) return allowance + T(32) * unit_roundoff<T> * abs_force_i0;
+    if (abs_force_i0 > T(2) * constant_step_force_term(m, w, e, i0, abs_shift))
+        return allowance + T(32) * unit_roundoff<T> * abs_force_i0;
     return allowance;
 }
 template <class T>

@@ -48,9 +48,9 @@ namespace sectan::detail {
 enum fleet_field : int { ff_decay, ff_integral, ff_k_lower, ff_k_upper, ff_count };
 
 /// Pass 1 compares with the switching levels rounded inward to float: 8 bytes a ship instead of 16
-/// (at 10,000 ships pass 1 is bound by the bytes it reads from L2). A value between a level and its float goes to the
-/// scalar path, which compares with the exact level: the fleet still does what N steppers do.
-/// The lower level rounded up to a float (never below it; -inf stays -inf).
+/// (at 10,000 ships pass 1 is bound by the bytes it reads from L2). A value between a level and
+/// its float goes to the scalar path, which compares with the exact level: the fleet still does
+/// what N steppers do. The lower level rounded up to a float (never below it; -inf stays -inf).
 template <class T>
 [[nodiscard]] inline float level_above(T x) noexcept {
     float f = static_cast<float>(x);
