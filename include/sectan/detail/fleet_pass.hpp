@@ -2,8 +2,8 @@
 // bounds stay in their cell: the constant-step closed form y e + (F i0 + k) of
 // tracker::try_constant_step for both bounds, and the test whether either bound left the cell's
 // switching levels. A generic loop the compiler vectorises, and for double on x86-64 without AVX
-// (the default target) an SSE2 loop that also folds the test into one mask per block: GCC 12
-// vectorises neither that reduction nor the float-to-double conversion of the levels as well.
+// (the default target) an SSE2 loop that also folds the test into one mask per block (GCC 12
+// does not vectorise that reduction, so the generic loop stores a flag per ship).
 // Both do the same IEEE operations on the same values, so they agree with the scalar stepper bit
 // for bit. With AVX (and so possibly FMA contraction) the generic loop is used, like the
 // stepper's own expression, so both sides contract alike.
