@@ -122,14 +122,14 @@ public:
         const int n = static_cast<int>(size());
         int flagged = 0;
         // Eigen aligns its arrays to 16 bytes unless told not to (EIGEN_MAX_ALIGN_BYTES = 0).
-        aligned_ = ((address(force.data()) | address(lo_.data()) | address(hi_.data()) | address(lo_next_.data()) |
-                     address(hi_next_.data())) & 15u) == 0;
+        const bool aligned = ((address(force.data()) | address(lo_.data()) | address(hi_.data()) | address(lo_next_.data()) |
+                               address(hi_next_.data())) & 15u) == 0;
         for (int start = 0; start < n; start += block) {
             const int m = std::min(block, n - start);
             if (m == block)
-                pass<true>(m, force.data() + start, start, flagged);
+                pass<true>(m, force.data() + start, start, aligned, flagged);
             else
-                pass<false>(m, force.data() + start, start, flagged);
+                pass<false>(m, force.data() + start, start, aligned, flagged);
         }
         // Pass 1 wrote only the next values, so nothing has moved yet: a bad forcing (always
         // flagged) throws here, before pass 2 runs any ship.
@@ -204,10 +204,10 @@ private:
         t_count
     };
 
-    /// Pass 1 over the m ships of the block at start; the ships that leave their levels are
-    /// appended to flagged_[flagged...].
+    /// Pass 1 over the m ships of the block at start (aligned: the SSE2 loop may run); the ships
+    /// that leave their levels are appended to flagged_[flagged...].
     template <bool Full>
-    void pass(int m, const T* force, int start, int& flagged) noexcept {
+    void pass(int m, const T* force, int start, [[maybe_unused]] bool aligned, int& flagged) noexcept {
         const T* y_lo = lo_.data() + start;
         const T* y_hi = hi_.data() + start;
         T* next_lo = lo_next_.data() + start;
@@ -215,7 +215,7 @@ private:
         auto leaving = [&](const auto& x) {
 #if SECTAN_FLEET_SSE2
             if constexpr (std::is_same_v<T, double>)
-                if (aligned_) return detail::fleet_fast_pass_sse2<block, Full>(m, force, y_lo, y_hi, x, next_lo, next_hi);
+                if (aligned) return detail::fleet_fast_pass_sse2<block, Full>(m, force, y_lo, y_hi, x, next_lo, next_hi);
 #endif
             return detail::fleet_fast_pass<T, block, Full>(m, force, y_lo, y_hi, x, next_lo, next_hi, flag_.data());
         };
@@ -355,8 +355,7 @@ private:
     std::vector<cache_block> cache_;              // per_ship layout
     std::vector<std::int32_t> slot_;              // per_cell layout: each ship's table slot
     std::vector<T> flag_;                         // the generic pass 1's flags for one block
-    std::vector<int> flagged_;
-    bool aligned_ = false; // this step's arrays allow the aligned SSE2 pass                    // the ships pass 2 redoes (room for all)
+    std::vector<int> flagged_;                    // the ships pass 2 redoes (room for all)
     std::array<std::vector<T>, t_count> table_;
     std::array<std::vector<float>, 2> level_table_; // pass 1's levels, rounded inward: down, up
     int table_first_ = 0;
