@@ -68,10 +68,9 @@ template <class T>
     using std::abs;
     const auto [e, i0] = decay_and_integral(c.slope, dt);
     const T lo = c.padded_lo(); // a start inside the padded cell
-    // As run_moving forms it: shift i0 + sg rounding, with shift = -intercept.
-    auto k = [&](bound b, T sg) {
+    auto k = [&](bound b, T sg) { // as run_moving forms it, with shift = -intercept
         const T shift = -c.intercept(b);
-        return shift * i0 + sg * constant_step_rounding(c, lo, e, i0, abs(shift));
+        return constant_step_term(shift, i0, sg, constant_step_rounding(c, lo, e, i0, abs(shift)));
     };
     return {e, i0, k(bound::lower, T(-1)), k(bound::upper, T(1)), c.level_up(), c.level_down(), lo, c.padded_hi()};
 }

@@ -9,6 +9,8 @@
 // stepper's own expression, so both sides contract alike.
 #pragma once
 
+#include <sectan/detail/numeric.hpp>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -100,8 +102,8 @@ template <class T, int Block, bool Full, class Factors>
     for (int i = 0; i < m; ++i) {
         const T e = x(ff_decay, i);
         const T p = force[i] * x(ff_integral, i);
-        const T na = lo[i] * e + (p + x(ff_k_lower, i));
-        const T nb = hi[i] * e + (p + x(ff_k_upper, i));
+        const T na = constant_step_end(lo[i], e, p, x(ff_k_lower, i));
+        const T nb = constant_step_end(hi[i], e, p, x(ff_k_upper, i));
         next_lo[i] = na;
         next_hi[i] = nb;
         flag[i] = ((na > T(x.down(i))) & (nb < T(x.up(i)))) ? T(0) : T(1);
@@ -153,8 +155,8 @@ template <class T, class Factors>
 }
 
 #if SECTAN_FLEET_SSE2
-/// fleet_fast_pass for double, two ships per SSE2 operation: the same operations in the same
-/// order (mulpd/addpd are the IEEE products and sums of mulsd/addsd), the verdicts ANDed into one
+/// fleet_fast_pass for double, two ships per SSE2 operation: constant_step_end's operations in
+/// the same order (mulpd/addpd are the IEEE products and sums of mulsd/addsd), the verdicts ANDed into one
 /// mask instead of stored. Returns whether any ship leaves its levels (fleet_leaves finds which).
 /// force, lo, hi, next_lo and next_hi must be 16-byte aligned (aligned loads fold into the
 /// arithmetic: fewer instructions a ship; fleet checks and otherwise takes fleet_fast_pass).
@@ -179,8 +181,8 @@ template <int Block, bool Full, class Factors>
     for (; i < m; ++i) { // an odd last ship: the same arithmetic, one lane
         const double e = x(ff_decay, i);
         const double p = force[i] * x(ff_integral, i);
-        next_lo[i] = lo[i] * e + (p + x(ff_k_lower, i));
-        next_hi[i] = hi[i] * e + (p + x(ff_k_upper, i));
+        next_lo[i] = constant_step_end(lo[i], e, p, x(ff_k_lower, i));
+        next_hi[i] = constant_step_end(hi[i], e, p, x(ff_k_upper, i));
         leaving = leaving || fleet_leaves(x, i, next_lo[i], next_hi[i]);
     }
     return leaving;

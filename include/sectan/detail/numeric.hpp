@@ -142,6 +142,19 @@ template <class T>
            std::numeric_limits<T>::min();
 }
 
+/// The end value of a constant-forcing step, y e + (F i0 + k) with F i0 given: one expression for
+/// the stepper, the fleet and run_moving, whose results must agree bit for bit.
+template <class T>
+[[nodiscard]] inline T constant_step_end(T y, T e, T force_i0, T k) noexcept {
+    return y * e + (force_i0 + k);
+}
+/// Its constant term: shift i0 moved outward by the rounding allowance (sg = -1 for the lower
+/// bound, +1 for the upper one).
+template <class T>
+[[nodiscard]] inline T constant_step_term(T shift, T i0, T sg, T rounding) noexcept {
+    return shift * i0 + sg * rounding;
+}
+
 /// 1/k! for k <= 20, from a table (exact to rounding: the factorials are exact in double).
 template <class T>
 [[nodiscard]] inline T reciprocal_factorial(int k) noexcept {
