@@ -144,7 +144,7 @@ private:
                     e = z.exp();
                     // expm1 on |z| <= 1/2 (where 1 - e would cancel) as its Taylor polynomial, also
                     // vectorised: the terms up to z^16/16! leave < 1e-17 relative there.
-                    em1 = T(1) / T(20922789888000); // 1/16!
+                    em1.setConstant(detail::reciprocal_factorial<T>(16));
                     for (int k = 15; k >= 1; --k) em1 = em1 * z + detail::reciprocal_factorial<T>(k);
                     em1 *= z;
                     for (Eigen::Index m = 0; m < n; ++m) {
