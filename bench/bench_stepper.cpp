@@ -92,6 +92,15 @@ void set_counters(benchmark::State& st, double ship_steps) {
     st.counters["time_per_ship_step"] = benchmark::Counter(ship_steps, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+/// One explicit-Euler step of every ship, u += dt (F - d u^2): the floor any simulator pays.
+void euler_sweep(std::vector<double>& u, const double* f, double d) {
+    double* v = u.data();
+    const int n = static_cast<int>(u.size());
+    for (int i = 0; i < n; ++i) v[i] += dt * (f[i] - d * v[i] * v[i]);
+    benchmark::DoNotOptimize(u.data());
+    benchmark::ClobberMemory();
+}
+
 void bm_stepper(benchmark::State& st, ships::kind k) {
     const ships s(k, static_cast<int>(st.range(0)));
     std::vector<stepper_t> v;
@@ -143,10 +152,7 @@ void bm_euler(benchmark::State& st, ships::kind k) {
     const double d = s.r.d;
     int step = 0;
     for (auto _ : st) {
-        const double* f = s.force(step).data();
-        for (int i = 0; i < s.n; ++i) u[static_cast<std::size_t>(i)] += dt * (f[i] - d * u[static_cast<std::size_t>(i)] * u[static_cast<std::size_t>(i)]);
-        benchmark::DoNotOptimize(u.data());
-        benchmark::ClobberMemory();
+        euler_sweep(u, s.force(step).data(), d);
         ++step;
     }
     for (double x : u)
@@ -163,16 +169,13 @@ void bm_paired(benchmark::State& st) {
     fl.prebuild(0.0, 20.0);
     std::vector<double> u(s.u0.data(), s.u0.data() + s.n);
     const double d = s.r.d;
-    const double* f = s.f_a.data();
     using clock = std::chrono::steady_clock;
     double fleet_min = 1e300, euler_min = 1e300, fleet_sum = 0, euler_sum = 0;
     for (auto _ : st) {
         const auto t0 = clock::now();
         fl.step(dt, s.f_a);
         const auto t1 = clock::now();
-        for (int i = 0; i < s.n; ++i) u[static_cast<std::size_t>(i)] += dt * (f[i] - d * u[static_cast<std::size_t>(i)] * u[static_cast<std::size_t>(i)]);
-        benchmark::DoNotOptimize(u.data());
-        benchmark::ClobberMemory();
+        euler_sweep(u, s.f_a.data(), d);
         const auto t2 = clock::now();
         const double a = std::chrono::duration<double>(t1 - t0).count(), b = std::chrono::duration<double>(t2 - t1).count();
         fleet_min = std::min(fleet_min, a);
