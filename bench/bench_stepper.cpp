@@ -18,7 +18,8 @@
 // euler_ns (the fastest round of each, ns per ship-step) and x_euler (their ratio) and
 // x_euler_mean (ratio of the total times).
 // Counters: time_per_ship_step (CPU s, 15.2n = 15.2 ns), items_per_second (ship-steps/s),
-// slow_fraction (fleet bounds that took the scalar path).
+// slow_fraction (fleet bounds that took the full logic: crossings, holds), scalar_fraction
+// (fleet ships redone by the scalar pass 2: those and ships whose bounds sit in different cells).
 // Results are checked after the timed loop: widths, order of the bounds, fleet == steppers.
 #include "harness.hpp"
 
@@ -127,10 +128,11 @@ void bm_fleet(benchmark::State& st, ships::kind k, sectan::fleet_layout layout) 
     fleet_t fl(s.r, s.u0, s.o, 0.0, layout);
     fl.prebuild(0.0, 20.0);
     int step = 0;
-    double slow = 0;
+    double slow = 0, scalar = 0;
     for (auto _ : st) {
         fl.step(dt, s.force(step));
         slow += static_cast<double>(fl.slow_last_step());
+        scalar += static_cast<double>(fl.scalar_last_step());
         ++step;
     }
     // The same steps with single steppers, for a sample of ships: bit for bit equal.
@@ -144,6 +146,7 @@ void bm_fleet(benchmark::State& st, ships::kind k, sectan::fleet_layout layout) 
     }
     set_counters(st, static_cast<double>(step) * s.n);
     st.counters["slow_fraction"] = slow / (2.0 * step * s.n);
+    st.counters["scalar_fraction"] = scalar / (static_cast<double>(step) * s.n);
 }
 
 void bm_euler(benchmark::State& st, ships::kind k) {

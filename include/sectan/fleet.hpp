@@ -16,8 +16,9 @@
 // exactly what stepper::step runs (try_constant_step, then the full crossing logic), so a fleet
 // gives bit for bit the results of N single steppers; a forcing that is not finite is always
 // flagged and throws before pass 2 moves any ship. Ships whose bounds sit in different cells,
-// hold on an edge or sit in the cell at the bottom of the domain get levels (+inf, -inf) in pass
-// 1: always flagged, always scalar.
+// hold on an edge or sit in the cell at the bottom of the domain are kept on a list that pass 2
+// steps every time (pass 1 gives them zero factors and levels (-inf, +inf): never flagged, so
+// they do not make pass 1 search their block for the flagged ships).
 //
 // The step factors depend only on the cell and dt: they are computed once per cell (for the
 // current dt) into a table. Pass 1 reads them either from a copy per ship (fleet_layout::per_ship:
@@ -103,6 +104,10 @@ public:
             cache_.assign(static_cast<std::size_t>((n + block - 1) / block), cache_block{});
         flag_.assign(static_cast<std::size_t>(block), T(0));
         flagged_.assign(static_cast<std::size_t>(n), 0);
+        // Slot 0 for every ship, so all are on the scalar list until the first step refreshes them.
+        listed_.resize(static_cast<std::size_t>(n));
+        list_at_.resize(static_cast<std::size_t>(n));
+        for (Eigen::Index i = 0; i < n; ++i) listed_[static_cast<std::size_t>(i)] = list_at_[static_cast<std::size_t>(i)] = static_cast<int>(i);
         reserve_table();
         max_events_ = o.max_segments;
     }
@@ -131,11 +136,21 @@ public:
             else
                 pass<false>(m, force.data() + start, start, aligned, flagged);
         }
-        // Pass 1 wrote only the next values, so nothing has moved yet: a bad forcing (always
-        // flagged) throws here, before pass 2 runs any ship.
-        for (int k = 0; k < flagged; ++k)
-            if (const int i = flagged_[static_cast<std::size_t>(k)]; !detail::is_finite(force(i)))
+        // Pass 1 wrote only the next values, so nothing has moved yet: a bad forcing (flagged,
+        // unless the ship is listed) throws here, before pass 2 runs any ship.
+        const auto check = [&](int i) {
+            if (!detail::is_finite(force(i)))
                 throw invalid_argument(detail::message("fleet::step: force(", i, ") = ", force(i), " at t = ", t_, " is not finite"));
+        };
+        for (int k = 0; k < flagged; ++k) check(flagged_[static_cast<std::size_t>(k)]);
+        for (const int i : listed_) check(i);
+        scalar_ = flagged + static_cast<Eigen::Index>(listed_.size());
+        // The listed ships first, from the back: one that leaves the list (refresh) is replaced
+        // by the last entry, already stepped. Flagged ships that join it are stepped here, once.
+        for (auto k = static_cast<std::ptrdiff_t>(listed_.size()) - 1; k >= 0; --k) {
+            const int i = listed_[static_cast<std::size_t>(k)];
+            scalar_step(i, dt, force(i));
+        }
         for (int k = 0; k < flagged; ++k) {
             const int i = flagged_[static_cast<std::size_t>(k)];
             scalar_step(i, dt, force(i));
@@ -165,8 +180,12 @@ public:
     [[nodiscard]] std::size_t intervals() const noexcept { return part_->size(); }
     /// The layout the fleet chose (fleet_layout::per_ship or per_cell).
     [[nodiscard]] fleet_layout layout() const noexcept { return per_cell_ ? fleet_layout::per_cell : fleet_layout::per_ship; }
-    /// How many ship-bounds took the scalar path in the last step (crossings, holds, floors).
+    /// How many ship-bounds took the full logic in the last step (their constant step failed:
+    /// crossings, holds, the domain floor).
     [[nodiscard]] Eigen::Index slow_last_step() const noexcept { return slow_; }
+    /// How many ships the last step redid on the scalar path (pass 2): the flagged ones and those
+    /// whose bounds sit in different cells or hold. Each costs about a single stepper's step.
+    [[nodiscard]] Eigen::Index scalar_last_step() const noexcept { return scalar_; }
 
 private:
     /// What a bound's future depends on besides its value and the time (tracker::state).
@@ -175,20 +194,21 @@ private:
         bool holding = false, domain_hold = false;
     };
     /// per_ship layout: the step factors of `block` ships, factor by factor (detail::fleet_field),
-    /// then their float levels, down then up. Levels (+inf, -inf) send a ship to the scalar path.
+    /// then their float levels, down then up. Initially slot 0's: zero factors, levels (-inf, +inf).
     struct alignas(64) cache_block {
         T f[detail::ff_count * block];
         float lv[2 * block];
         cache_block() {
             for (int i = 0; i < block; ++i) {
                 for (int k = 0; k < detail::ff_count; ++k) f[k * block + i] = T(0);
-                lv[i] = std::numeric_limits<float>::infinity();
-                lv[block + i] = -std::numeric_limits<float>::infinity();
+                lv[i] = -std::numeric_limits<float>::infinity();
+                lv[block + i] = std::numeric_limits<float>::infinity();
             }
         }
     };
     /// The table of step factors for dt_, one slot per cell of the partition (cell k in slot
-    /// 1 + k - table_first_) and slot 0 with levels (-inf, +inf): the scalar path. The first
+    /// 1 + k - table_first_) and slot 0, the listed ships' (zero factors, float levels (-inf,
+    /// +inf): pass 1 never flags them; exact levels (+inf, -inf): no cached factors). The first
     /// fields are laid out as detail::fleet_field; then the exact levels and the padded cell,
     /// where both bounds must start (detail::constant_step). Pass 1's float levels are in
     /// level_table_ (down, up).
@@ -251,8 +271,8 @@ private:
             each_column([](auto& v) { v.emplace_back(); });
             table_[t_up][0] = -detail::infinity<T>;
             table_[t_down][0] = detail::infinity<T>;
-            level_table_[0][0] = std::numeric_limits<float>::infinity();
-            level_table_[1][0] = -std::numeric_limits<float>::infinity();
+            level_table_[0][0] = -std::numeric_limits<float>::infinity();
+            level_table_[1][0] = std::numeric_limits<float>::infinity();
         }
         if (first < table_first_) { // cells appeared below: every slot moves up (O(ships) per_cell; prebuild avoids it)
             const auto added = static_cast<std::size_t>(table_first_ - first);
@@ -267,8 +287,8 @@ private:
             fill_slot(table_[0].size() - 1, k);
         }
     }
-    /// The factors try_constant_step computes for cell k (levels (-inf, +inf) for the cell at
-    /// the bottom of the domain, which only the full logic handles).
+    /// The factors try_constant_step computes for cell k (levels (+inf, -inf) for the cell at
+    /// the bottom of the domain, which only the full logic handles: refresh lists its ships).
     void fill_slot(std::size_t j, int k) {
         const detail::constant_step<T> c = detail::constant_step_of(part_->at(k), dt_);
         const bool floor = !part_->has_below(k);
@@ -296,15 +316,16 @@ private:
     }
 
     /// Points ship i at the factors of its cell when both bounds move in that cell from values
-    /// inside it (what try_constant_step checks), else at the scalar path.
+    /// inside it (what try_constant_step checks), else at slot 0 and on the scalar list.
     void refresh(Eigen::Index i, T y_lo, T y_hi) {
         const auto u = static_cast<std::size_t>(i);
         const bound_state &a = lo_state_[u], &b = hi_state_[u];
         std::size_t j = 0;
         if (!a.holding && !b.holding && a.cell == b.cell) {
             j = slot(a.cell);
-            if (!(y_lo >= table_[t_y_min][j] && y_hi <= table_[t_y_max][j] && y_lo <= y_hi)) j = 0;
+            if (!(y_lo >= table_[t_y_min][j] && y_hi <= table_[t_y_max][j] && y_lo <= y_hi) || table_[t_up][j] == -detail::infinity<T>) j = 0;
         }
+        list(static_cast<int>(i), j == 0);
         if (per_cell_) {
             slot_[u] = static_cast<std::int32_t>(j);
             return;
@@ -345,6 +366,22 @@ private:
         refresh(i, lo_(i), hi_(i));
     }
 
+    /// Puts ship i on the scalar list or takes it off (O(1): the last entry fills its place).
+    void list(int i, bool on) noexcept {
+        int& at = list_at_[static_cast<std::size_t>(i)];
+        if (on == (at >= 0)) return;
+        if (on) {
+            at = static_cast<int>(listed_.size());
+            listed_.push_back(i); // never reallocates: reserved for every ship
+            return;
+        }
+        const int last = listed_.back();
+        listed_[static_cast<std::size_t>(at)] = last;
+        list_at_[static_cast<std::size_t>(last)] = at;
+        listed_.pop_back();
+        at = -1;
+    }
+
     static std::uintptr_t address(const T* p) noexcept { return reinterpret_cast<std::uintptr_t>(p); }
 
     R r_;
@@ -356,12 +393,14 @@ private:
     std::vector<std::int32_t> slot_;              // per_cell layout: each ship's table slot
     std::vector<T> flag_;                         // the generic pass 1's flags for one block
     std::vector<int> flagged_;                    // the ships pass 2 redoes (room for all)
+    std::vector<int> listed_;                     // the ships in slot 0, stepped by pass 2 every step
+    std::vector<int> list_at_;                    // each ship's place in listed_ (-1: not listed)
     std::array<std::vector<T>, t_count> table_;
     std::array<std::vector<float>, 2> level_table_; // pass 1's levels, rounded inward: down, up
     int table_first_ = 0;
     T t_;
     T dt_ = T(-1);
-    Eigen::Index slow_ = 0;
+    Eigen::Index slow_ = 0, scalar_ = 0;
     std::size_t max_events_ = 50'000'000;
 };
 

@@ -25,7 +25,8 @@ constexpr double d_per_m = 7.9e-5, f_full = 5.0e-3;
 
 struct outcome {
     long mismatches = 0;
-    long slow = 0;
+    long slow = 0;   // ship-bounds that took the full logic (slow_last_step)
+    long scalar = 0; // ships redone by pass 2 (scalar_last_step)
     long steps = 0;
 };
 
@@ -54,6 +55,9 @@ outcome compare(const R& r, const Eigen::Array<T, Eigen::Dynamic, 1>& y0, const 
         const T h = dt(k);
         fl.step(h, f);
         out.slow += fl.slow_last_step();
+        out.scalar += fl.scalar_last_step();
+        // Every slow bound belongs to a ship that pass 2 redid.
+        if (fl.slow_last_step() > 2 * fl.scalar_last_step() || fl.scalar_last_step() > fl.size()) ++out.mismatches;
         for (Eigen::Index i = 0; i < y0.size(); ++i) {
             auto& s = ships[static_cast<std::size_t>(i)];
             s.step(h, f(i));
@@ -145,6 +149,7 @@ TEST_CASE("fleet equals steppers through edge holds and crossings every step", "
     CHECK(res.mismatches == 0);
     CHECK(res.slow > 0);
     CHECK(holding > 100 * 1000); // many ships hold for many steps
+    CHECK(res.scalar >= holding);  // a holding ship is redone by pass 2 every step
 }
 
 TEST_CASE("fleet equals steppers for bounds between a switching level and its float", "[stepper]") {
@@ -286,6 +291,27 @@ TEST_CASE("fleet: a non-finite forcing anywhere leaves every ship untouched", "[
     for (int k = 0; k < 10; ++k) fl.step(0.1, f);
     CHECK((fl.lower() == ref.lower()).all());
     CHECK((fl.upper() == ref.upper()).all());
+}
+
+TEST_CASE("fleet: a non-finite forcing of a ship that pass 2 steps every time leaves every ship untouched", "[stepper]") {
+    // Ship 1 holds on the domain floor (R = u^2.2 at rest, no thrust): pass 1 never flags it, the
+    // check of its forcing is pass 2's.
+    sectan::options o;
+    o.width_tol = 1e-3;
+    o.anchor = 0.1;
+    Eigen::ArrayXd y0 = Eigen::ArrayXd::LinSpaced(6, 0.0, 0.5);
+    y0(1) = 0.0;
+    sectan::fleet fl(sectan::power_law{1.0, 2.2}, y0, o);
+    Eigen::ArrayXd f = Eigen::ArrayXd::Constant(6, 0.05);
+    f(1) = 0.0;
+    for (int k = 0; k < 5; ++k) fl.step(0.1, f);
+    REQUIRE(fl.scalar_last_step() >= 1);
+    REQUIRE(fl.lower()(1) == 0.0);
+    const Eigen::ArrayXd lo = fl.lower(), hi = fl.upper();
+    f(1) = std::numeric_limits<double>::quiet_NaN();
+    CHECK_THROWS_WITH(fl.step(0.1, f), SECTAN_CATCH_CONTAINS("force(1) = nan"));
+    CHECK((fl.lower() == lo).all());
+    CHECK((fl.upper() == hi).all());
 }
 
 TEST_CASE("fleet: the automatic layout is per ship up to per_ship_limit ships, per cell above", "[stepper]") {
