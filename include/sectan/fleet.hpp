@@ -9,23 +9,24 @@
 // the same cell (nearly all: the bracket is far narrower than a cell) it applies the constant-step
 // closed form of tracker::try_constant_step to both bounds, y e + (F i0 + k), with the step
 // factors of that cell (decay, its integral, the outward constant terms of both bounds, the
-// switching levels; detail::constant_step). It writes every result to a second pair of arrays
-// (swapped in after the step, so nothing is copied), and flags the ships whose lower end value is
-// not above the lower level or whose upper end value is not below the upper level. Pass 2, once
-// pass 1 has run over all blocks, redoes the flagged ships from their values before the step with
-// exactly what stepper::step runs (try_constant_step, then the full crossing logic), so a fleet
-// gives bit for bit the results of N single steppers; a forcing that is not finite is always
-// flagged and throws before pass 2 moves any ship. Ships whose bounds sit in different cells,
-// hold on an edge or sit in the cell at the bottom of the domain are kept on a list that pass 2
-// steps every time (pass 1 gives them zero factors and levels (-inf, +inf): never flagged, so
-// they do not make pass 1 search their block for the flagged ships).
+// switching levels; detail::constant_step). It writes the results in place, except for the ships
+// whose lower end value is not above the lower level or whose upper end value is not below the
+// upper level: those keep their values and are flagged. Pass 2, once pass 1 has run over all blocks, redoes the flagged ships
+// from their values before the step with exactly what stepper::step runs (try_constant_step,
+// then the full crossing logic), so a fleet gives bit for bit the results of N single steppers.
+// Ships whose bounds sit in different cells, hold on an edge or sit in the cell at the bottom of
+// the domain are kept on a list that pass 2 steps every time (pass 1 gives them zero factors and
+// levels (-inf, +inf): never flagged, so they do not make pass 1 search their block; their
+// values are kept aside and put back before pass 2). A forcing that is not finite throws before
+// any ship moves: one vectorised check over the forcing runs first.
 //
 // The step factors depend only on the cell and dt: they are computed once per cell (for the
 // current dt) into a table. Pass 1 reads them either from a copy per ship (fleet_layout::per_ship:
 // contiguous loads, 40 bytes a ship; best while that fits in the cache) or through a 4-byte cell
 // index per ship (fleet_layout::per_cell: gathered loads; best for large fleets). Pass 1 is bound
-// by the bytes it reads, hence float levels (detail::level_above) and no separate check of the
-// forcing. docs/benchmarks.md ("Stepper and fleet benchmarks") has the measurements.
+// by the bytes it moves, hence float levels (detail::level_above) and values updated in place (no
+// second pair of arrays to write, whose lines the cache would first have to fetch).
+// docs/benchmarks.md ("Stepper and fleet benchmarks") has the measurements.
 #pragma once
 
 #include <sectan/detail/fleet_pass.hpp>
@@ -87,8 +88,8 @@ public:
         part_->pad_scale = T(100) * tol; // as solve does
         (void)part_->start(o.anchor ? T(*o.anchor) : T(y0(0)), T(0));
         const Eigen::Index n = y0.size();
-        lo_ = lo_next_ = y0;
-        hi_ = hi_next_ = y0;
+        lo_ = y0;
+        hi_ = y0;
         for (auto* s : {&lo_state_, &hi_state_}) s->assign(static_cast<std::size_t>(n), bound_state{});
         for (Eigen::Index i = 0; i < n; ++i) {
             detail::require_finite_arg(y0(i), "y0");
@@ -104,6 +105,7 @@ public:
             cache_.assign(static_cast<std::size_t>((n + block - 1) / block), cache_block{});
         flag_.assign(static_cast<std::size_t>(block), T(0));
         flagged_.assign(static_cast<std::size_t>(n), 0);
+        listed_values_.assign(static_cast<std::size_t>(2 * n), T(0));
         // Slot 0 for every ship, so all are on the scalar list until the first step refreshes them.
         listed_.resize(static_cast<std::size_t>(n));
         list_at_.resize(static_cast<std::size_t>(n));
@@ -113,22 +115,31 @@ public:
     }
 
     /// Advances every ship by dt with its forcing held constant over the step. A forcing that is
-    /// not finite throws before any ship moves (pass 1 flags it: its end values are not finite).
+    /// not finite throws before any ship moves. force may be lower() or upper() itself.
     void step(T dt, const array& force) {
         if (!(dt > T(0)) || !detail::is_finite(dt)) throw invalid_argument(detail::message("dt = ", dt, " must be finite and > 0"));
         if (force.size() != lo_.size())
             throw invalid_argument(detail::message("fleet::step: ", force.size(), " forcing values for ", lo_.size(), " ships"));
+        const int n = static_cast<int>(size());
+        if (!detail::all_finite(force.data(), n))
+            for (int i = 0; i < n; ++i)
+                if (!detail::is_finite(force(i)))
+                    throw invalid_argument(detail::message("fleet::step: force(", i, ") = ", force(i), " at t = ", t_, " is not finite"));
         if (dt != dt_) {
             dt_ = dt;
             rebuild_table();
             for (Eigen::Index i = 0; i < size(); ++i) refresh(i, lo_(i), hi_(i));
         }
         slow_ = 0;
-        const int n = static_cast<int>(size());
         int flagged = 0;
+        // Pass 1 overwrites the listed ships' values (zero factors): kept aside, put back below.
+        const std::size_t listed = listed_.size();
+        for (std::size_t k = 0; k < listed; ++k) {
+            listed_values_[2 * k] = lo_(listed_[k]);
+            listed_values_[2 * k + 1] = hi_(listed_[k]);
+        }
         // Eigen aligns its arrays to 16 bytes unless told not to (EIGEN_MAX_ALIGN_BYTES = 0).
-        const bool aligned = ((address(force.data()) | address(lo_.data()) | address(hi_.data()) | address(lo_next_.data()) |
-                               address(hi_next_.data())) & 15u) == 0;
+        const bool aligned = ((address(force.data()) | address(lo_.data()) | address(hi_.data())) & 15u) == 0;
         for (int start = 0; start < n; start += block) {
             const int m = std::min(block, n - start);
             if (m == block)
@@ -136,15 +147,11 @@ public:
             else
                 pass<false>(m, force.data() + start, start, aligned, flagged);
         }
-        // Pass 1 wrote only the next values, so nothing has moved yet: a bad forcing (flagged,
-        // unless the ship is listed) throws here, before pass 2 runs any ship.
-        const auto check = [&](int i) {
-            if (!detail::is_finite(force(i)))
-                throw invalid_argument(detail::message("fleet::step: force(", i, ") = ", force(i), " at t = ", t_, " is not finite"));
-        };
-        for (int k = 0; k < flagged; ++k) check(flagged_[static_cast<std::size_t>(k)]);
-        for (const int i : listed_) check(i);
-        scalar_ = flagged + static_cast<Eigen::Index>(listed_.size());
+        for (std::size_t k = 0; k < listed; ++k) {
+            lo_(listed_[k]) = listed_values_[2 * k];
+            hi_(listed_[k]) = listed_values_[2 * k + 1];
+        }
+        scalar_ = flagged + static_cast<Eigen::Index>(listed);
         // The listed ships first, from the back: one that leaves the list (refresh) is replaced
         // by the last entry, already stepped. Flagged ships that join it are stepped here, once.
         for (auto k = static_cast<std::ptrdiff_t>(listed_.size()) - 1; k >= 0; --k) {
@@ -155,17 +162,11 @@ public:
             const int i = flagged_[static_cast<std::size_t>(k)];
             scalar_step(i, dt, force(i));
         }
-        // The step wrote the new values beside the old ones: swapping the arrays (their buffers,
-        // O(1)) makes them current without a copy. References from lower() and upper() stay
-        // valid; their data() pointers change.
-        lo_.swap(lo_next_);
-        hi_.swap(hi_next_);
         t_ += dt;
     }
 
     [[nodiscard]] T time() const noexcept { return t_; }
-    /// The bounds of every ship. The references stay valid; the arrays' data() pointers change
-    /// with every step (a step swaps the old and the new values' buffers).
+    /// The bounds of every ship (updated in place: the references and their data() stay valid).
     [[nodiscard]] const array& lower() const noexcept { return lo_; }
     [[nodiscard]] const array& upper() const noexcept { return hi_; }
     [[nodiscard]] array mid() const { return (lo_ + hi_) / T(2); }
@@ -224,25 +225,25 @@ private:
         t_count
     };
 
-    /// Pass 1 over the m ships of the block at start (aligned: the SSE2 loop may run); the ships
-    /// that leave their levels are appended to flagged_[flagged...].
+    /// Pass 1 over the m ships of the block at start, in place (aligned: the SSE2 loop may run);
+    /// the ships that leave their levels keep their values before the step and are appended to
+    /// flagged_[flagged...].
     template <bool Full>
     void pass(int m, const T* force, int start, [[maybe_unused]] bool aligned, int& flagged) noexcept {
-        const T* y_lo = lo_.data() + start;
-        const T* y_hi = hi_.data() + start;
-        T* next_lo = lo_next_.data() + start;
-        T* next_hi = hi_next_.data() + start;
-        auto leaving = [&](const auto& x) {
+        T* y_lo = lo_.data() + start;
+        T* y_hi = hi_.data() + start;
+        auto run = [&](const auto& x) {
 #if SECTAN_FLEET_SSE2
             if constexpr (std::is_same_v<T, double>)
-                if (aligned) return detail::fleet_fast_pass_sse2<block, Full>(m, force, y_lo, y_hi, x, next_lo, next_hi);
+                if (aligned) {
+                    detail::fleet_fast_pass_sse2<block, Full>(m, force, y_lo, y_hi, x,
+                                                              [&](int i) { flagged_[static_cast<std::size_t>(flagged++)] = start + i; });
+                    return;
+                }
 #endif
-            return detail::fleet_fast_pass<T, block, Full>(m, force, y_lo, y_hi, x, next_lo, next_hi, flag_.data());
-        };
-        auto run = [&](const auto& x) {
-            if (!leaving(x)) return;
-            for (int i = 0; i < m; ++i) // rare: find them, by the same test on the stored values
-                if (detail::fleet_leaves(x, i, next_lo[i], next_hi[i])) flagged_[static_cast<std::size_t>(flagged++)] = start + i;
+            if (!detail::fleet_fast_pass<T, block, Full>(m, force, y_lo, y_hi, x, flag_.data())) return;
+            for (int i = 0; i < m; ++i) // rare: find them
+                if (flag_[static_cast<std::size_t>(i)] != T(0)) flagged_[static_cast<std::size_t>(flagged++)] = start + i;
         };
         if (per_cell_) {
             detail::fleet_per_cell<T> x{{}, level_table_[0].data(), level_table_[1].data(), slot_.data() + start};
@@ -337,15 +338,14 @@ private:
         c.lv[block + at] = level_table_[1][j];
     }
 
-    /// Ship i from its values before the step, exactly as stepper::step does it. The result goes
-    /// to the next values and, since pass 1 of its block has read them, to the current ones too:
-    /// should a later ship throw, every ship's value then still matches its state.
+    /// Ship i from its values before the step, exactly as stepper::step does it. Should a later
+    /// ship throw, every ship's value still matches its state (pass 1 moved the others within
+    /// their cells).
     void scalar_step(int i, T dt, T force) {
         for (const bound b : {bound::lower, bound::upper}) {
             const bool lower = b == bound::lower;
             bound_state& st = (lower ? lo_state_ : hi_state_)[static_cast<std::size_t>(i)];
             T& y = lower ? lo_(i) : hi_(i);
-            T& y_next = lower ? lo_next_(i) : hi_next_(i);
             tracker_type tr(*part_, b, t_, y, st.cell);
             tr.load({t_, y, st.cell, st.hold_lo, st.hold_hi, st.holding, st.domain_hold});
             tr.max_events = max_events_;
@@ -360,7 +360,7 @@ private:
                 ++slow_;
             }
             const auto after = tr.save();
-            y = y_next = after.y;
+            y = after.y;
             st = {after.cell, after.hold_lo, after.hold_hi, after.holding, after.domain_hold};
         }
         refresh(i, lo_(i), hi_(i));
@@ -386,12 +386,13 @@ private:
 
     R r_;
     std::shared_ptr<partition_type> part_;
-    array lo_, hi_, lo_next_, hi_next_; // current values; pass 1 writes the next ones
+    array lo_, hi_; // the bounds, stepped in place
     std::vector<bound_state> lo_state_, hi_state_;
     bool per_cell_ = false;
     std::vector<cache_block> cache_;              // per_ship layout
     std::vector<std::int32_t> slot_;              // per_cell layout: each ship's table slot
     std::vector<T> flag_;                         // the generic pass 1's flags for one block
+    std::vector<T> listed_values_;                // the listed ships' values during pass 1 (room for all)
     std::vector<int> flagged_;                    // the ships pass 2 redoes (room for all)
     std::vector<int> listed_;                     // the ships in slot 0, stepped by pass 2 every step
     std::vector<int> list_at_;                    // each ship's place in listed_ (-1: not listed)

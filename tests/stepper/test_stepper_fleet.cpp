@@ -314,6 +314,28 @@ TEST_CASE("fleet: a non-finite forcing of a ship that pass 2 steps every time le
     CHECK((fl.upper() == hi).all());
 }
 
+TEST_CASE("fleet: the forcing may be the fleet's own bounds", "[stepper]") {
+    // Pass 1 steps the bounds in place; step(dt, lower()) must still read every forcing as it was
+    // when called, also for the ships pass 2 redoes.
+    const int n = 2 * sectan::fleet<double, sectan::power_law<double>>::block + 9;
+    sectan::options o;
+    o.width_tol = 1e-3;
+    o.anchor = 2.0;
+    const Eigen::ArrayXd y0 = Eigen::ArrayXd::LinSpaced(n, 0.5, 6.0);
+    const auto layout = GENERATE(sectan::fleet_layout::per_ship, sectan::fleet_layout::per_cell);
+    sectan::fleet a(sectan::power_law{0.5, 2.0}, y0, o, 0.0, layout), b(sectan::power_law{0.5, 2.0}, y0, o, 0.0, layout);
+    long scalar = 0;
+    for (int k = 0; k < 300; ++k) {
+        a.step(0.1, k % 2 ? a.upper() : a.lower());
+        const Eigen::ArrayXd copy = k % 2 ? b.upper() : b.lower();
+        b.step(0.1, copy);
+        scalar += a.scalar_last_step();
+    }
+    CHECK((a.lower() == b.lower()).all());
+    CHECK((a.upper() == b.upper()).all());
+    CHECK(scalar > 0); // crossings: pass 2 read the forcing of ships pass 1 had seen
+}
+
 TEST_CASE("fleet: the automatic layout is per ship up to per_ship_limit ships, per cell above", "[stepper]") {
     using fleet_t = sectan::fleet<double, sectan::power_law<double>>;
     sectan::options o;

@@ -1,9 +1,10 @@
 // sectan::detail: pass 1 of a fleet step (sectan::fleet), the loop that moves every ship whose two
 // bounds stay in their cell: the constant-step closed form y e + (F i0 + k) of
-// tracker::try_constant_step for both bounds, and the test whether either bound left the cell's
-// switching levels. A generic loop the compiler vectorises, and for double on x86-64 without AVX
-// (the default target) an SSE2 loop that also folds the test into one mask per block (GCC 12
-// does not vectorise that reduction, so the generic loop stores a flag per ship).
+// tracker::try_constant_step for both bounds, in place, and the test whether either bound left
+// the cell's switching levels. A generic loop the compiler vectorises (it stores a flag per ship),
+// and for double on x86-64 without AVX (the default target) an SSE2 loop that tests each pair of
+// ships with one predictable branch instead. Also the check that every forcing is finite, which
+// runs before pass 1 moves any ship.
 // Both do the same IEEE operations on the same values, so they agree with the scalar stepper bit
 // for bit. With AVX (and so possibly FMA contraction) the generic loop is used, like the
 // stepper's own expression, so both sides contract alike.
@@ -83,30 +84,65 @@ template <class T>
     }
 }
 
-/// Pass 1 of a fleet step for m <= Block ships: both bounds of each ship moved by the constant-step
-/// closed form y e + (F i0 + k) of tracker::try_constant_step (the outward rounding is folded into
-/// k), with the factors of the cell both bounds move in, from lo/hi into next_lo/next_hi (the
-/// values before the step stay where they are, for the ships the scalar path redoes).
-/// flag[i] = 1 when ship i's lower end value is not above the lower level or its upper end value
-/// not below the upper level (fleet_leaves). Since the lower value never exceeds the upper one
-/// (rounding is monotone and k_lower < k_upper), passing implies the per-bound test of
-/// try_constant_step. One loop without branches, which the compiler vectorises (GCC 12
-/// vectorises the flag store and a separate OR, not an OR of the verdicts in this loop).
-/// Factors gives factor k of ship i as x(k, i): fleet_per_ship or fleet_per_cell. Returns
-/// whether any ship is flagged.
+#if SECTAN_FLEET_SSE2
+/// all_finite for double: four SSE2 accumulators of x * 0 (GCC 12 does not vectorise the generic
+/// lanes at -O2).
+[[nodiscard]] inline bool all_finite_sse2(const double* f, int n) noexcept {
+    const __m128d zero = _mm_setzero_pd();
+    __m128d acc[4] = {zero, zero, zero, zero};
+    int i = 0;
+    for (; i + 8 <= n; i += 8)
+        for (int j = 0; j < 4; ++j) acc[j] = _mm_add_pd(acc[j], _mm_mul_pd(_mm_loadu_pd(f + i + 2 * j), zero));
+    double rest = 0.0;
+    for (; i < n; ++i) rest += f[i] * 0.0;
+    const __m128d sum = _mm_add_pd(_mm_add_pd(acc[0], acc[1]), _mm_add_pd(acc[2], _mm_add_sd(acc[3], _mm_set_sd(rest))));
+    return _mm_movemask_pd(_mm_cmpeq_pd(sum, zero)) == 3;
+}
+
+#endif
+
+/// Whether every one of the n values is finite: x * 0 is 0 for a finite x and NaN otherwise, summed
+/// in eight independent lanes (no reassociation needed, so the compiler vectorises it).
+template <class T>
+[[nodiscard]] inline bool all_finite(const T* f, int n) noexcept {
+#if SECTAN_FLEET_SSE2
+    if constexpr (std::is_same_v<T, double>) return all_finite_sse2(f, n);
+#endif
+    T acc[8] = {};
+    int i = 0;
+    for (; i + 8 <= n; i += 8)
+        for (int j = 0; j < 8; ++j) acc[j] += f[i + j] * T(0);
+    for (; i < n; ++i) acc[0] += f[i] * T(0);
+    T sum = T(0);
+    for (const T a : acc) sum += a;
+    return sum == T(0);
+}
+
+/// Pass 1 of a fleet step for m <= Block ships: both bounds of each ship moved in place by the
+/// constant-step closed form y e + (F i0 + k) of tracker::try_constant_step (the outward rounding
+/// is folded into k), with the factors of the cell both bounds move in. flag[i] = 1 when ship i's
+/// lower end value is not above the lower level or its upper end value not below the upper level
+/// (fleet_leaves); such a ship keeps its values before the step, for the scalar path. Since the
+/// lower value never exceeds the upper one (rounding is monotone and k_lower < k_upper), passing
+/// implies the per-bound test of try_constant_step. One loop without branches, which the
+/// compiler vectorises (GCC 12 vectorises the flag store and a separate OR, not an OR of the
+/// verdicts in this loop). Factors gives factor k of ship i as x(k, i): fleet_per_ship or
+/// fleet_per_cell. Returns whether any ship is flagged. force is not restrict: it may be the
+/// fleet's own lo or hi (each value is read before the same index is written).
 template <class T, int Block, bool Full, class Factors>
-[[nodiscard]] inline bool fleet_fast_pass(int m, const T* SECTAN_RESTRICT force, const T* SECTAN_RESTRICT lo, const T* SECTAN_RESTRICT hi,
-                                          const Factors x, T* SECTAN_RESTRICT next_lo, T* SECTAN_RESTRICT next_hi,
+[[nodiscard]] inline bool fleet_fast_pass(int m, const T* force, T* SECTAN_RESTRICT lo, T* SECTAN_RESTRICT hi, const Factors x,
                                           T* SECTAN_RESTRICT flag) noexcept {
     if constexpr (Full) m = Block; // a constant trip count: vectorised even at -O2 (no epilogue)
     for (int i = 0; i < m; ++i) {
+        const T a = lo[i], b = hi[i];
         const T e = x(ff_decay, i);
         const T p = force[i] * x(ff_integral, i);
-        const T na = constant_step_end(lo[i], e, p, x(ff_k_lower, i));
-        const T nb = constant_step_end(hi[i], e, p, x(ff_k_upper, i));
-        next_lo[i] = na;
-        next_hi[i] = nb;
-        flag[i] = ((na > T(x.down(i))) & (nb < T(x.up(i)))) ? T(0) : T(1);
+        const T na = constant_step_end(a, e, p, x(ff_k_lower, i));
+        const T nb = constant_step_end(b, e, p, x(ff_k_upper, i));
+        const bool inside = (na > T(x.down(i))) & (nb < T(x.up(i)));
+        lo[i] = inside ? na : a;
+        hi[i] = inside ? nb : b;
+        flag[i] = inside ? T(0) : T(1);
     }
     return any_flagged(flag, m);
 }
@@ -156,36 +192,52 @@ template <class T, class Factors>
 
 #if SECTAN_FLEET_SSE2
 /// fleet_fast_pass for double, two ships per SSE2 operation: constant_step_end's operations in
-/// the same order (mulpd/addpd are the IEEE products and sums of mulsd/addsd), the verdicts ANDed into one
-/// mask instead of stored. Returns whether any ship leaves its levels (fleet_leaves finds which).
-/// force, lo, hi, next_lo and next_hi must be 16-byte aligned (aligned loads fold into the
-/// arithmetic: fewer instructions a ship; fleet checks and otherwise takes fleet_fast_pass).
-template <int Block, bool Full, class Factors>
-[[nodiscard]] inline bool fleet_fast_pass_sse2(int m, const double* SECTAN_RESTRICT force, const double* SECTAN_RESTRICT lo,
-                                               const double* SECTAN_RESTRICT hi, const Factors x, double* SECTAN_RESTRICT next_lo,
-                                               double* SECTAN_RESTRICT next_hi) noexcept {
+/// the same order (mulpd/addpd are the IEEE products and sums of mulsd/addsd). The verdict of
+/// each pair is one predictable branch: a ship that leaves its levels gets its values before
+/// the step back (still in registers) and is passed to leave(i). force, lo and hi must be
+/// 16-byte aligned (aligned loads fold into the arithmetic: fewer instructions a ship; fleet
+/// checks and otherwise takes fleet_fast_pass).
+template <int Block, bool Full, class Factors, class Leave>
+inline void fleet_fast_pass_sse2(int m, const double* force, double* SECTAN_RESTRICT lo, double* SECTAN_RESTRICT hi, const Factors x,
+                                 Leave leave) noexcept {
     if constexpr (Full) m = Block;
-    __m128d inside = _mm_castsi128_pd(_mm_set1_epi32(-1));
     int i = 0;
     SECTAN_UNROLL2
     for (; i + 2 <= m; i += 2) {
+        const __m128d a = _mm_load_pd(lo + i), b = _mm_load_pd(hi + i);
         const __m128d e = x.pair(ff_decay, i);
         const __m128d p = _mm_mul_pd(_mm_load_pd(force + i), x.pair(ff_integral, i));
-        const __m128d na = _mm_add_pd(_mm_mul_pd(_mm_load_pd(lo + i), e), _mm_add_pd(p, x.pair(ff_k_lower, i)));
-        const __m128d nb = _mm_add_pd(_mm_mul_pd(_mm_load_pd(hi + i), e), _mm_add_pd(p, x.pair(ff_k_upper, i)));
-        _mm_store_pd(next_lo + i, na);
-        _mm_store_pd(next_hi + i, nb);
-        inside = _mm_and_pd(inside, _mm_and_pd(_mm_cmpgt_pd(na, x.down_pair(i)), _mm_cmplt_pd(nb, x.up_pair(i))));
+        const __m128d na = _mm_add_pd(_mm_mul_pd(a, e), _mm_add_pd(p, x.pair(ff_k_lower, i)));
+        const __m128d nb = _mm_add_pd(_mm_mul_pd(b, e), _mm_add_pd(p, x.pair(ff_k_upper, i)));
+        _mm_store_pd(lo + i, na);
+        _mm_store_pd(hi + i, nb);
+        const int inside = _mm_movemask_pd(_mm_and_pd(_mm_cmpgt_pd(na, x.down_pair(i)), _mm_cmplt_pd(nb, x.up_pair(i))));
+        if (inside != 3) [[unlikely]] {
+            if (!(inside & 1)) {
+                _mm_storel_pd(lo + i, a);
+                _mm_storel_pd(hi + i, b);
+                leave(i);
+            }
+            if (!(inside & 2)) {
+                _mm_storeh_pd(lo + i + 1, a);
+                _mm_storeh_pd(hi + i + 1, b);
+                leave(i + 1);
+            }
+        }
     }
-    bool leaving = _mm_movemask_pd(inside) != 3;
     for (; i < m; ++i) { // an odd last ship: the same arithmetic, one lane
+        const double a = lo[i], b = hi[i];
         const double e = x(ff_decay, i);
         const double p = force[i] * x(ff_integral, i);
-        next_lo[i] = constant_step_end(lo[i], e, p, x(ff_k_lower, i));
-        next_hi[i] = constant_step_end(hi[i], e, p, x(ff_k_upper, i));
-        leaving = leaving || fleet_leaves(x, i, next_lo[i], next_hi[i]);
+        const double na = constant_step_end(a, e, p, x(ff_k_lower, i));
+        const double nb = constant_step_end(b, e, p, x(ff_k_upper, i));
+        if (fleet_leaves(x, i, na, nb)) {
+            leave(i);
+        } else {
+            lo[i] = na;
+            hi[i] = nb;
+        }
     }
-    return leaving;
 }
 #endif
 
