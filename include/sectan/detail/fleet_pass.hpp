@@ -5,9 +5,9 @@
 // and for double on x86-64 without AVX (the default target) an SSE2 loop that tests each pair of
 // ships with one predictable branch instead. Also the check that every forcing is finite, which
 // runs before pass 1 moves any ship.
-// Both do the same IEEE operations on the same values, so they agree with the scalar stepper bit
-// for bit. With AVX (and so possibly FMA contraction) the generic loop is used, like the
-// stepper's own expression, so both sides contract alike.
+// All do the same IEEE operations on the same values as the scalar stepper (constant_step_end,
+// with explicit fused multiply-adds where the target has them), so they agree with it bit for
+// bit.
 #pragma once
 
 #include <sectan/detail/numeric.hpp>
@@ -135,10 +135,9 @@ template <class T, int Block, bool Full, class Factors>
     if constexpr (Full) m = Block; // a constant trip count: vectorised even at -O2 (no epilogue)
     for (int i = 0; i < m; ++i) {
         const T a = lo[i], b = hi[i];
-        const T e = x(ff_decay, i);
-        const T p = force[i] * x(ff_integral, i);
-        const T na = constant_step_end(a, e, p, x(ff_k_lower, i));
-        const T nb = constant_step_end(b, e, p, x(ff_k_upper, i));
+        const T e = x(ff_decay, i), f = force[i], i0 = x(ff_integral, i);
+        const T na = constant_step_end(a, e, f, i0, x(ff_k_lower, i));
+        const T nb = constant_step_end(b, e, f, i0, x(ff_k_upper, i));
         const bool inside = (na > T(x.down(i))) & (nb < T(x.up(i)));
         lo[i] = inside ? na : a;
         hi[i] = inside ? nb : b;
@@ -227,10 +226,9 @@ inline void fleet_fast_pass_sse2(int m, const double* force, double* SECTAN_REST
     }
     for (; i < m; ++i) { // an odd last ship: the same arithmetic, one lane
         const double a = lo[i], b = hi[i];
-        const double e = x(ff_decay, i);
-        const double p = force[i] * x(ff_integral, i);
-        const double na = constant_step_end(a, e, p, x(ff_k_lower, i));
-        const double nb = constant_step_end(b, e, p, x(ff_k_upper, i));
+        const double e = x(ff_decay, i), f = force[i], i0 = x(ff_integral, i);
+        const double na = constant_step_end(a, e, f, i0, x(ff_k_lower, i));
+        const double nb = constant_step_end(b, e, f, i0, x(ff_k_upper, i));
         if (fleet_leaves(x, i, na, nb)) {
             leave(i);
         } else {

@@ -142,17 +142,41 @@ template <class T>
            std::numeric_limits<T>::min();
 }
 
-/// The end value of a constant-forcing step, y e + (F i0 + k) with F i0 given: one expression for
-/// the stepper, the fleet and run_moving, whose results must agree bit for bit.
+/// Whether the constant step of T is written with fused multiply-adds: for float and double on a
+/// target with FMA hardware. Compilers contract a * b + c into an FMA as they see fit
+/// (-ffp-contract), possibly differently in the stepper, the fleet's vector loops and
+/// run_moving, whose results must agree bit for bit; an explicit std::fma (one rounding, the
+/// same in every lane) leaves them nothing to contract. Without FMA hardware nothing can be
+/// contracted, and std::fma would be a slow library call.
+#if defined(__FMA__) || defined(__ARM_FEATURE_FMA) || (defined(__FP_FAST_FMA) && defined(__FP_FAST_FMAF))
+inline constexpr bool fma_hardware = true;
+#else
+inline constexpr bool fma_hardware = false;
+#endif
 template <class T>
-[[nodiscard]] inline T constant_step_end(T y, T e, T force_i0, T k) noexcept {
-    return y * e + (force_i0 + k);
+inline constexpr bool explicit_fma = fma_hardware && (std::is_same_v<T, double> || std::is_same_v<T, float>);
+
+/// a b + c computed the same way wherever it appears: one fused multiply-add where explicit_fma<T>,
+/// else a product and a sum (which nothing can then contract).
+template <class T>
+[[nodiscard]] inline T multiply_add(T a, T b, T c) noexcept {
+    if constexpr (explicit_fma<T>)
+        return std::fma(a, b, c);
+    else
+        return a * b + c;
+}
+
+/// The end value of a constant-forcing step, y e + (F i0 + k): one expression for the stepper,
+/// the fleet and run_moving, whose results must agree bit for bit.
+template <class T>
+[[nodiscard]] inline T constant_step_end(T y, T e, T force, T i0, T k) noexcept {
+    return multiply_add(y, e, multiply_add(force, i0, k));
 }
 /// Its constant term: shift i0 moved outward by the rounding allowance (sg = -1 for the lower
 /// bound, +1 for the upper one).
 template <class T>
 [[nodiscard]] inline T constant_step_term(T shift, T i0, T sg, T rounding) noexcept {
-    return shift * i0 + sg * rounding;
+    return multiply_add(shift, i0, sg * rounding);
 }
 
 /// 1/k! for k <= 20, from a table (exact to rounding: the factorials are exact in double).

@@ -144,9 +144,12 @@ private:
     [[nodiscard]] T edge_above(T y) const { return std::min(grid_above(y), split_above(y)); }
     [[nodiscard]] T edge_below(T y) const { return std::max(grid_below(y), split_below(y)); }
     // Extended edges come from ONE formula each, top(k) = back + k*w and bot(k) = front - k*w, so
-    // neighbouring cells share bit-identical edges whichever way they are computed.
-    [[nodiscard]] T top(long k) const { return k == 0 ? edges_.back() : edges_.back() + T(k) * (edges_.back() - edges_[edges_.size() - 2]); }
-    [[nodiscard]] T bot(long k) const { return k == 0 ? edges_.front() : edges_.front() - T(k) * (edges_[1] - edges_[0]); }
+    // neighbouring cells share bit-identical edges whichever way they are computed (multiply_add:
+    // a compiler could otherwise contract the formula into an FMA in one place and not another).
+    [[nodiscard]] T top(long k) const {
+        return k == 0 ? edges_.back() : multiply_add(T(k), edges_.back() - edges_[edges_.size() - 2], edges_.back());
+    }
+    [[nodiscard]] T bot(long k) const { return k == 0 ? edges_.front() : multiply_add(-T(k), edges_[1] - edges_[0], edges_.front()); }
     [[nodiscard]] long steps(T x) const { return static_cast<long>(scalar_part(floor_of(x))); }
     /// The smallest edge > y.
     [[nodiscard]] T grid_above(T y) const {

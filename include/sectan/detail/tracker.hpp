@@ -115,7 +115,7 @@ public:
         }
         if (!(y_ >= c.y_min && y_ <= c.y_max)) return false; // the allowance assumes a start in the cell
         // Exactly the arithmetic of run_moving under constant forcing, so a stepper equals solve.
-        const T y = constant_step_end(y_, c.decay, force * c.integral, c.k);
+        const T y = constant_step_end(y_, c.decay, force, c.integral, c.k);
         if (!(y < c.up && y > c.dn)) return false;
         y_ = y;
         t_ += dt;
@@ -185,7 +185,7 @@ private:
             const auto [e, i0] = decay_and_integral(a, t_e - t_s);
             const T force = T(f.piece_value(t_s));
             rounding = constant_step_rounding(c, y_s, e, i0, abs(shift), abs(force) * i0);
-            y_end = h.found ? h.y + sgn() * rounding : constant_step_end(y_s, e, force * i0, constant_step_term(shift, i0, sgn(), rounding));
+            y_end = h.found ? h.y + sgn() * rounding : constant_step_end(y_s, e, force, i0, constant_step_term(shift, i0, sgn(), rounding));
         } else {
             rounding = rounding_of(f, a, shift, t_s, y_s, t_e);
             y_end = (h.found ? h.y : raw(t_w)) + sgn() * rounding;
