@@ -11,9 +11,10 @@
 // factors of that cell (decay, its integral, the outward constant terms of both bounds, the
 // switching levels; detail::constant_step). It writes the results in place, except for the ships
 // whose lower end value is not above the lower level or whose upper end value is not below the
-// upper level: those keep their values and are flagged. Pass 2, once pass 1 has run over all blocks, redoes the flagged ships
-// from their values before the step with exactly what stepper::step runs (try_constant_step,
-// then the full crossing logic), so a fleet gives bit for bit the results of N single steppers.
+// upper level: those keep their values and are flagged. Pass 2, once pass 1 has run over all
+// blocks, redoes the flagged ships from their values before the step with exactly what
+// stepper::step runs (try_constant_step, then the full crossing logic), so a fleet gives bit for
+// bit the results of N single steppers.
 // Ships whose bounds sit in different cells, hold on an edge or sit in the cell at the bottom of
 // the domain are kept on a list that pass 2 steps every time (pass 1 gives them zero factors and
 // levels (-inf, +inf): never flagged, so they do not make pass 1 search their block; their
@@ -153,7 +154,8 @@ public:
         }
         scalar_ = flagged + static_cast<Eigen::Index>(listed);
         // The listed ships first, from the back: one that leaves the list (refresh) is replaced
-        // by the last entry, already stepped. Flagged ships that join it are stepped here, once.
+        // by the last entry, already stepped. Flagged ships that join the list in the loop after
+        // this one are stepped there only.
         for (auto k = static_cast<std::ptrdiff_t>(listed_.size()) - 1; k >= 0; --k) {
             const int i = listed_[static_cast<std::size_t>(k)];
             scalar_step(i, dt, force(i));
