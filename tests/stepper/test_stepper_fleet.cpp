@@ -294,8 +294,8 @@ TEST_CASE("fleet: a non-finite forcing anywhere leaves every ship untouched", "[
 }
 
 TEST_CASE("fleet: a non-finite forcing of a ship that pass 2 steps every time leaves every ship untouched", "[stepper]") {
-    // Ship 1 holds on the domain floor (R = u^2.2 at rest, no thrust): pass 1 never flags it, the
-    // check of its forcing is pass 2's.
+    // Ship 1 holds on the domain floor (R = u^2.2 at rest, no thrust): it is on the fleet's list
+    // of ships pass 1 never flags, and the check of the forcing that runs first must still see it.
     sectan::options o;
     o.width_tol = 1e-3;
     o.anchor = 0.1;

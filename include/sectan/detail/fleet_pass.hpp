@@ -98,7 +98,6 @@ template <class T>
     const __m128d sum = _mm_add_pd(_mm_add_pd(acc[0], acc[1]), _mm_add_pd(acc[2], _mm_add_sd(acc[3], _mm_set_sd(rest))));
     return _mm_movemask_pd(_mm_cmpeq_pd(sum, zero)) == 3;
 }
-
 #endif
 
 /// Whether every one of the n values is finite: x * 0 is 0 for a finite x and NaN otherwise, summed
@@ -191,7 +190,8 @@ template <class T, class Factors>
 
 #if SECTAN_FLEET_SSE2
 /// fleet_fast_pass for double, two ships per SSE2 operation: constant_step_end's operations in
-/// the same order (mulpd/addpd are the IEEE products and sums of mulsd/addsd). The verdict of
+/// the same order (without AVX there is no FMA, so multiply_add is a product and a sum; mulpd and
+/// addpd are the IEEE products and sums of mulsd/addsd). The verdict of
 /// each pair is one predictable branch: a ship that leaves its levels gets its values before
 /// the step back (still in registers) and is passed to leave(i). force, lo and hi must be
 /// 16-byte aligned (aligned loads fold into the arithmetic: fewer instructions a ship; fleet
