@@ -32,16 +32,18 @@ concept piecewise_constant_forcing = requires(const F& f, T t) {
     { f.piece_value(t) } -> std::convertible_to<T>;
 };
 
-/// y(t) for y' = f(t) + shift - a*y, y(tk) = yk, in local time.
+/// y(t) for y' = f(t) + shift - a*y, y(tk) = yk, in local time. Written with multiply_add, so a
+/// compiler that contracts a * b + c cannot evaluate it differently in different places (a
+/// solution's scalar and array evaluations must agree bit for bit).
 template <class T, class F>
 [[nodiscard]] inline T closed_form(const F& f, T tk, T yk, T a, T shift, T t) {
     const T tau = t - tk;
     if constexpr (piecewise_constant_forcing<F, T>) {
         const auto [e, i0] = decay_and_integral(a, tau);
-        return yk * e + (T(f.piece_value(tk)) + shift) * i0;
+        return multiply_add(yk, e, (T(f.piece_value(tk)) + shift) * i0);
     } else {
         const auto [e, i0] = decay_and_integral(a, tau);
-        return yk * e + T(f.response(a, tk, tau)) + shift * i0;
+        return multiply_add(shift, i0, multiply_add(yk, e, T(f.response(a, tk, tau))));
     }
 }
 
