@@ -306,6 +306,11 @@ private:
         level_table_[0][j] = detail::level_above(table_[t_down][j]);
         level_table_[1][j] = detail::level_below(table_[t_up][j]);
     }
+    /// Slot j's factors as fill_slot wrote them (detail::constant_step's fields are the table's).
+    [[nodiscard]] detail::constant_step<T> table_step(std::size_t j) const noexcept {
+        return {table_[t_decay][j], table_[t_integral][j], table_[t_k_lower][j], table_[t_k_upper][j],
+                table_[t_up][j],    table_[t_down][j],     table_[t_y_min][j],   table_[t_y_max][j]};
+    }
     /// Applies op to every column of the table (the exact factors and pass 1's float levels).
     template <class Op>
     void each_column(Op op) {
@@ -354,9 +359,7 @@ private:
             // The cell's factors from the table (the values try_constant_step would compute, no
             // exponential); left empty for the floor cell, whose check try_constant_step makes.
             typename tracker_type::step_cache sc;
-            if (const std::size_t j = slot(st.cell); table_[t_up][j] != -detail::infinity<T>)
-                sc = {st.cell,          dt, table_[t_decay][j], table_[t_integral][j], table_[lower ? t_k_lower : t_k_upper][j],
-                      table_[t_up][j], table_[t_down][j], table_[t_y_min][j], table_[t_y_max][j]};
+            if (const std::size_t j = slot(st.cell); table_[t_up][j] != -detail::infinity<T>) sc = {st.cell, dt, table_step(j)};
             if (!tr.try_constant_step(dt, force, sc)) {
                 tr.advance(forcing::constant<T>{force}, t_ + dt);
                 ++slow_;

@@ -101,24 +101,24 @@ public:
     struct step_cache {
         int cell = -1 << 30;
         T dt = T(-1);
-        T decay = T(0), integral = T(0), k = T(0), up = T(0), dn = T(0), y_min = T(0), y_max = T(0);
+        constant_step<T> step{};
     };
     /// The O(1) path of a step under constant forcing: the solution of a linear autonomous ODE is
     /// monotone, so no crossing happened iff the end value lies strictly between the levels.
-    /// Three multiplies and adds and two compares: the outward rounding is folded into c.k (the
+    /// Three multiplies and adds and two compares: the outward rounding is folded into k (the
     /// allowance holds for any forcing once start and end lie in the cell, constant_step_allowance).
     /// Returns false (state untouched) when the slow path must run.
     [[nodiscard]] bool try_constant_step(T dt, T force, step_cache& c) noexcept {
         if (holding_) return false;
         if (c.cell != cell_ || c.dt != dt) {
             if (!part_->has_below(cell_)) return false; // the domain floor needs the full logic
-            const constant_step<T> k = constant_step_of(part_->at(cell_), dt);
-            c = {cell_, dt, k.decay, k.integral, k.k(side_), k.up, k.dn, k.y_min, k.y_max};
+            c = {cell_, dt, constant_step_of(part_->at(cell_), dt)};
         }
-        if (!(y_ >= c.y_min && y_ <= c.y_max)) return false; // the allowance assumes a start in the cell
+        const constant_step<T>& s = c.step;
+        if (!(y_ >= s.y_min && y_ <= s.y_max)) return false; // the allowance assumes a start in the cell
         // Exactly the arithmetic of run_moving under constant forcing, so a stepper equals solve.
-        const T y = constant_step_end(y_, c.decay, force, c.integral, c.k);
-        if (!(y < c.up && y > c.dn)) return false;
+        const T y = constant_step_end(y_, s.decay, force, s.integral, s.k(side_));
+        if (!(y < s.up && y > s.dn)) return false;
         y_ = y;
         t_ += dt;
         return true;
