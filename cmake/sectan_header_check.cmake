@@ -3,7 +3,7 @@
 # EXCLUDE_FROM_ALL object libraries, built by a ctest test so that a header that is not yet
 # self-contained fails one test instead of everybody's build. Headers are grouped by the target
 # they may use: sectan/diagnosis/* -> sectan::diagnosis, sectan/cvode.hpp and
-# sectan/detail/cvode_* -> sectan::cvode, everything else -> sectan::sectan only.
+# sectan/cvode/* -> sectan::cvode, everything else -> sectan::sectan only.
 function(sectan_add_header_check test_name)
     set(_inc "${PROJECT_SOURCE_DIR}/include")
     file(GLOB_RECURSE _headers RELATIVE "${_inc}" CONFIGURE_DEPENDS "${_inc}/sectan/*.hpp")
@@ -11,7 +11,7 @@ function(sectan_add_header_check test_name)
     foreach(_h IN LISTS _headers)
         if(_h MATCHES "^sectan/diagnosis/")
             set(_group diagnosis)
-        elseif(_h MATCHES "^sectan/(cvode\\.hpp|detail/cvode_|ship/cvode_)")
+        elseif(_h MATCHES "^sectan/(cvode\\.hpp|cvode/|ship/cvode_)")
             set(_group cvode)
         else()
             set(_group sectan)

@@ -18,9 +18,9 @@
 // (e.g. CV_TOO_MUCH_WORK) and the time reached; CVODE itself prints nothing.
 #pragma once
 
-#include <sectan/detail/cvode_callbacks.hpp>
-#include <sectan/detail/cvode_driver.hpp>
-#include <sectan/detail/cvode_handles.hpp>
+#include <sectan/cvode/detail/callbacks.hpp>
+#include <sectan/cvode/detail/driver.hpp>
+#include <sectan/cvode/detail/handles.hpp>
 #include <sectan/error.hpp>
 #include <sectan/forcing.hpp>
 #include <sectan/resistance.hpp>
@@ -166,8 +166,8 @@ public:
         requires detail::ScalarResistance<R> && std::invocable<const F&, double>
     result reference(const R& resistance, const F& forcing, double t0, double y0,
                      std::span<const double> times, const options& o = {}) {
-        sectan::detail::validate_resistance(resistance);
-        sectan::detail::validate_forcing(forcing);
+        sectan::validate_model(resistance);
+        sectan::validate_model(forcing);
         const double y_min = sectan::detail::domain_min_of<R, double>(resistance);
         if (y0 < y_min)
             throw domain_error(sectan::detail::message("y0 = ", y0, " is outside the resistance's domain (y >= ",

@@ -64,8 +64,9 @@ class input_error : public detail::error_of<std::runtime_error> {
     using error_of::error_of;
 };
 
-namespace detail {
-/// Builds a message from streamable parts: `message("l = ", l, " must not be 1")`.
+/// Builds an error message from streamable parts, numbers with 17 digits:
+/// `message("l = ", l, " must not be 1")`. What sectan's own models use; user models that throw
+/// sectan errors may use it too.
 template <class... Parts>
 [[nodiscard]] std::string message(const Parts&... parts) {
     std::ostringstream out;
@@ -73,6 +74,8 @@ template <class... Parts>
     (out << ... << parts);
     return out.str();
 }
+namespace detail {
+using sectan::message;
 } // namespace detail
 
 } // namespace sectan

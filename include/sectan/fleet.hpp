@@ -30,7 +30,11 @@
 // docs/benchmarks.md ("Stepper and fleet benchmarks") has the measurements.
 #pragma once
 
-#include <sectan/detail/fleet_pass.hpp>
+#include <sectan/engine/checks.hpp>
+#include <sectan/engine/engine.hpp>
+#include <sectan/fleet/detail/pass.hpp>
+#include <sectan/fleet/detail/table.hpp>
+#include <sectan/options.hpp>
 #include <sectan/stepper.hpp>
 
 #include <Eigen/Core>
@@ -55,9 +59,10 @@ enum class fleet_layout {
 
 template <class T, class R>
 class fleet {
-    using partition_type = detail::partition<T, R>;
-    using tracker_type = detail::tracker<T, R>;
+    using engine_type = detail::engine<T, R>;
+    using tracker_type = typename engine_type::tracker_type;
     using array = Eigen::Array<T, Eigen::Dynamic, 1>;
+    using table_type = detail::step_table<T>;
 
 public:
     /// Ships per block of pass 1 (the per_ship layout keeps its factors block by block).
@@ -73,31 +78,22 @@ public:
     /// i's bounds bit for bit.
     fleet(R r, const array& y0, const options& o = {}, T t0 = T(0), fleet_layout layout = fleet_layout::automatic)
         : r_(std::move(r)), t_(t0) {
-        detail::validate_options(o);
-        detail::validate_resistance(r_);
         if (y0.size() == 0) throw invalid_argument("fleet: y0 is empty (no ships)");
         if (y0.size() > Eigen::Index(std::numeric_limits<int>::max() - block))
             throw invalid_argument(detail::message("fleet: ", y0.size(), " ships are too many"));
-        const T tol = T(o.width_tol.value_or(1e-6));
-        std::vector<T> edges(o.edges.begin(), o.edges.end());
         // One shared partition, anchored at options.anchor (default: the first ship's y0): every
         // ship sees the same cells as a stepper with that anchor.
-        const T horizon = T(o.horizon.value_or(3600.0));
-        part_ = edges.empty() ? std::make_shared<partition_type>(r_, tol * T(0.9), horizon)
-                              : std::make_shared<partition_type>(r_, std::move(edges), horizon);
-        part_->max_cells = o.max_intervals;
-        part_->pad_scale = T(100) * tol; // as solve does
-        (void)part_->start(o.anchor ? T(*o.anchor) : T(y0(0)), T(0));
+        engine_ = detail::make_engine<T>(r_, o, T(3600));
         const Eigen::Index n = y0.size();
+        const T dmin = engine_.cells().domain_min();
+        for (Eigen::Index i = 0; i < n; ++i) // the check's name is built only for a bad value
+            if (!detail::is_finite(y0(i)) || !(y0(i) >= dmin)) engine_.require_start(T(y0(i)), detail::message("y0(", i, ")"));
+        (void)engine_.start(T(y0(0)), T(0));
         lo_ = y0;
         hi_ = y0;
-        for (auto* s : {&lo_state_, &hi_state_}) s->assign(static_cast<std::size_t>(n), bound_state{});
-        for (Eigen::Index i = 0; i < n; ++i) {
-            detail::require_finite_arg(y0(i), "y0");
-            if (y0(i) < part_->domain_min())
-                throw invalid_argument(detail::message("y0(", i, ") = ", y0(i), " is outside the resistance's domain"));
-            lo_state_[static_cast<std::size_t>(i)].cell = hi_state_[static_cast<std::size_t>(i)].cell = part_->locate(y0(i));
-        }
+        for (auto* s : {&lo_state_, &hi_state_}) s->assign(static_cast<std::size_t>(n), detail::line_state{});
+        for (Eigen::Index i = 0; i < n; ++i)
+            lo_state_[static_cast<std::size_t>(i)].cell = hi_state_[static_cast<std::size_t>(i)].cell = engine_.locate(y0(i));
         per_cell_ = layout == fleet_layout::per_cell || (layout == fleet_layout::automatic && n > per_ship_limit);
         // Every ship starts on the scalar path; the first step fills the factors for its dt.
         if (per_cell_)
@@ -112,13 +108,12 @@ public:
         list_at_.resize(static_cast<std::size_t>(n));
         for (Eigen::Index i = 0; i < n; ++i) listed_[static_cast<std::size_t>(i)] = list_at_[static_cast<std::size_t>(i)] = static_cast<int>(i);
         reserve_table();
-        max_events_ = o.max_segments;
     }
 
     /// Advances every ship by dt with its forcing held constant over the step. A forcing that is
     /// not finite throws before any ship moves. force may be lower() or upper() itself.
     void step(T dt, const array& force) {
-        if (!(dt > T(0)) || !detail::is_finite(dt)) throw invalid_argument(detail::message("dt = ", dt, " must be finite and > 0"));
+        detail::require_step(dt);
         if (force.size() != lo_.size())
             throw invalid_argument(detail::message("fleet::step: ", force.size(), " forcing values for ", lo_.size(), " ships"));
         const int n = static_cast<int>(size());
@@ -176,11 +171,11 @@ public:
     [[nodiscard]] Eigen::Index size() const noexcept { return lo_.size(); }
     /// Creates the sub-intervals covering [y_lo, y_hi] now, so that steps inside never allocate.
     void prebuild(T y_lo, T y_hi) {
-        part_->cover(y_lo, y_hi);
+        engine_.cells().cover(y_lo, y_hi);
         reserve_table(); // the first step fills the table without allocating
         if (dt_ > T(0)) extend_table();
     }
-    [[nodiscard]] std::size_t intervals() const noexcept { return part_->size(); }
+    [[nodiscard]] std::size_t intervals() const noexcept { return engine_.cells().size(); }
     /// The layout the fleet chose (fleet_layout::per_ship or per_cell).
     [[nodiscard]] fleet_layout layout() const noexcept { return per_cell_ ? fleet_layout::per_cell : fleet_layout::per_ship; }
     /// How many ship-bounds took the full logic in the last step (their constant step failed:
@@ -191,11 +186,6 @@ public:
     [[nodiscard]] Eigen::Index scalar_last_step() const noexcept { return scalar_; }
 
 private:
-    /// What a bound's future depends on besides its value and the time (tracker::state).
-    struct bound_state {
-        int cell = 0, hold_lo = 0, hold_hi = 0;
-        bool holding = false, domain_hold = false;
-    };
     /// per_ship layout: the step factors of `block` ships, factor by factor (detail::fleet_field),
     /// then their float levels, down then up. Initially slot 0's: zero factors, levels (-inf, +inf).
     struct alignas(64) cache_block {
@@ -209,24 +199,6 @@ private:
             }
         }
     };
-    /// The table of step factors for dt_, one slot per cell of the partition (cell k in slot
-    /// 1 + k - table_first_) and slot 0, the listed ships' (zero factors, float levels (-inf,
-    /// +inf): pass 1 never flags them; exact levels (+inf, -inf): no cached factors). The first
-    /// fields are laid out as detail::fleet_field; then the exact levels and the padded cell,
-    /// where both bounds must start (detail::constant_step). Pass 1's float levels are in
-    /// level_table_ (down, up).
-    enum table_field : int {
-        t_decay = detail::ff_decay,
-        t_integral = detail::ff_integral,
-        t_k_lower = detail::ff_k_lower,
-        t_k_upper = detail::ff_k_upper,
-        t_up = detail::ff_count,
-        t_down,
-        t_y_min,
-        t_y_max,
-        t_count
-    };
-
     /// Pass 1 over the m ships of the block at start, in place (aligned: the SSE2 loop may run);
     /// the ships that leave their levels keep their values before the step and are appended to
     /// flagged_[flagged...].
@@ -248,8 +220,8 @@ private:
                 if (flag_[static_cast<std::size_t>(i)] != T(0)) flagged_[static_cast<std::size_t>(flagged++)] = start + i;
         };
         if (per_cell_) {
-            detail::fleet_per_cell<T> x{{}, level_table_[0].data(), level_table_[1].data(), slot_.data() + start};
-            for (int k = 0; k < detail::ff_count; ++k) x.f[k] = table_[static_cast<std::size_t>(k)].data();
+            detail::fleet_per_cell<T> x{{}, table_.levels(0), table_.levels(1), slot_.data() + start};
+            for (int k = 0; k < detail::ff_count; ++k) x.f[k] = table_.column(k);
             run(x);
         } else {
             const cache_block& c = cache_[static_cast<std::size_t>(start / block)];
@@ -257,81 +229,32 @@ private:
         }
     }
 
-    void reserve_table() {
-        each_column([&](auto& v) { v.reserve(part_->size() + 1); });
-    }
-    /// The factors of every cell of the partition for dt_. Cells are only ever added (at either
-    /// end), so entries stay valid until dt changes; new cells are added as they appear.
+    void reserve_table() { table_.reserve(engine_.cells().size()); }
+    /// The factors of every cell of the partition for dt_ (table_ keeps its capacity).
     void rebuild_table() {
-        each_column([](auto& v) { v.clear(); }); // keeps the capacity: a change of dt allocates nothing
+        table_.clear();
         extend_table();
     }
     void extend_table() {
-        const int first = part_->first_index();
-        const int end = first + static_cast<int>(part_->size());
-        if (table_[0].empty()) {
-            table_first_ = first;
-            each_column([](auto& v) { v.emplace_back(); });
-            table_[t_up][0] = -detail::infinity<T>;
-            table_[t_down][0] = detail::infinity<T>;
-            level_table_[0][0] = -std::numeric_limits<float>::infinity();
-            level_table_[1][0] = std::numeric_limits<float>::infinity();
-        }
-        if (first < table_first_) { // cells appeared below: every slot moves up (O(ships) per_cell; prebuild avoids it)
-            const auto added = static_cast<std::size_t>(table_first_ - first);
-            each_column([&](auto& v) { v.insert(v.begin() + 1, added, {}); });
-            for (int k = first; k < table_first_; ++k) fill_slot(static_cast<std::size_t>(1 + k - first), k);
-            if (per_cell_)
-                for (auto& j : slot_) j += j > 0 ? static_cast<std::int32_t>(added) : 0;
-            table_first_ = first;
-        }
-        for (int k = table_first_ + static_cast<int>(table_[0].size()) - 1; k < end; ++k) {
-            each_column([](auto& v) { v.emplace_back(); });
-            fill_slot(table_[0].size() - 1, k);
-        }
-    }
-    /// The factors try_constant_step computes for cell k (levels (+inf, -inf) for the cell at
-    /// the bottom of the domain, which only the full logic handles: refresh lists its ships).
-    void fill_slot(std::size_t j, int k) {
-        const detail::constant_step<T> c = detail::constant_step_of(part_->at(k), dt_);
-        const bool floor = !part_->has_below(k);
-        table_[t_decay][j] = c.decay;
-        table_[t_integral][j] = c.integral;
-        table_[t_k_lower][j] = c.k_lower;
-        table_[t_k_upper][j] = c.k_upper;
-        table_[t_up][j] = floor ? -detail::infinity<T> : c.up;
-        table_[t_down][j] = floor ? detail::infinity<T> : c.dn;
-        table_[t_y_min][j] = c.y_min;
-        table_[t_y_max][j] = c.y_max;
-        level_table_[0][j] = detail::level_above(table_[t_down][j]);
-        level_table_[1][j] = detail::level_below(table_[t_up][j]);
-    }
-    /// Slot j's factors as fill_slot wrote them (detail::constant_step's fields are the table's).
-    [[nodiscard]] detail::constant_step<T> table_step(std::size_t j) const noexcept {
-        return {table_[t_decay][j], table_[t_integral][j], table_[t_k_lower][j], table_[t_k_upper][j],
-                table_[t_up][j],    table_[t_down][j],     table_[t_y_min][j],   table_[t_y_max][j]};
-    }
-    /// Applies op to every column of the table (the exact factors and pass 1's float levels).
-    template <class Op>
-    void each_column(Op op) {
-        for (auto& v : table_) op(v);
-        for (auto& v : level_table_) op(v);
+        const std::size_t added = table_.extend(engine_.cells(), dt_);
+        if (per_cell_ && added > 0) // O(ships); prebuild avoids it
+            for (auto& j : slot_) j += j > 0 ? static_cast<std::int32_t>(added) : 0;
     }
     /// The table slot of cell k (the table grows to cover it first).
     std::size_t slot(int k) {
-        if (table_[0].empty() || k < table_first_ || k - table_first_ + 1 >= static_cast<int>(table_[0].size())) extend_table();
-        return static_cast<std::size_t>(1 + k - table_first_);
+        if (!table_.covers(k)) extend_table();
+        return table_.slot(k);
     }
 
     /// Points ship i at the factors of its cell when both bounds move in that cell from values
     /// inside it (what try_constant_step checks), else at slot 0 and on the scalar list.
     void refresh(Eigen::Index i, T y_lo, T y_hi) {
         const auto u = static_cast<std::size_t>(i);
-        const bound_state &a = lo_state_[u], &b = hi_state_[u];
+        const detail::line_state &a = lo_state_[u], &b = hi_state_[u];
         std::size_t j = 0;
         if (!a.holding && !b.holding && a.cell == b.cell) {
             j = slot(a.cell);
-            if (!(y_lo >= table_[t_y_min][j] && y_hi <= table_[t_y_max][j] && y_lo <= y_hi) || table_[t_up][j] == -detail::infinity<T>) j = 0;
+            if (!(y_lo >= table_.at(table_type::y_min, j) && y_hi <= table_.at(table_type::y_max, j) && y_lo <= y_hi) || !table_.usable(j)) j = 0;
         }
         list(static_cast<int>(i), j == 0);
         if (per_cell_) {
@@ -340,9 +263,9 @@ private:
         }
         cache_block& c = cache_[u / block];
         const std::size_t at = u % block;
-        for (int k = 0; k < detail::ff_count; ++k) c.f[static_cast<std::size_t>(k) * block + at] = table_[static_cast<std::size_t>(k)][j];
-        c.lv[at] = level_table_[0][j];
-        c.lv[block + at] = level_table_[1][j];
+        for (int k = 0; k < detail::ff_count; ++k) c.f[static_cast<std::size_t>(k) * block + at] = table_.at(static_cast<typename table_type::field>(k), j);
+        c.lv[at] = table_.level(0, j);
+        c.lv[block + at] = table_.level(1, j);
     }
 
     /// Ship i from its values before the step, exactly as stepper::step does it. Should a later
@@ -351,22 +274,21 @@ private:
     void scalar_step(int i, T dt, T force) {
         for (const bound b : {bound::lower, bound::upper}) {
             const bool lower = b == bound::lower;
-            bound_state& st = (lower ? lo_state_ : hi_state_)[static_cast<std::size_t>(i)];
+            detail::line_state& st = (lower ? lo_state_ : hi_state_)[static_cast<std::size_t>(i)];
             T& y = lower ? lo_(i) : hi_(i);
-            tracker_type tr(*part_, b, t_, y, st.cell);
-            tr.load({t_, y, st.cell, st.hold_lo, st.hold_hi, st.holding, st.domain_hold});
-            tr.max_events = max_events_;
+            tracker_type tr = engine_.bound_at(b, t_, y, st.cell);
+            tr.load({st, t_, y});
             // The cell's factors from the table (the values try_constant_step would compute, no
             // exponential); left empty for the floor cell, whose check try_constant_step makes.
             typename tracker_type::step_cache sc;
-            if (const std::size_t j = slot(st.cell); table_[t_up][j] != -detail::infinity<T>) sc = {st.cell, dt, table_step(j)};
+            if (const std::size_t j = slot(st.cell); table_.usable(j)) sc = {st.cell, dt, table_.step(j)};
             if (!tr.try_constant_step(dt, force, sc)) {
                 tr.advance(forcing::constant<T>{force}, t_ + dt);
                 ++slow_;
             }
             const auto after = tr.save();
             y = after.y;
-            st = {after.cell, after.hold_lo, after.hold_hi, after.holding, after.domain_hold};
+            st = after; // its line_state
         }
         refresh(i, lo_(i), hi_(i));
     }
@@ -390,9 +312,9 @@ private:
     static std::uintptr_t address(const T* p) noexcept { return reinterpret_cast<std::uintptr_t>(p); }
 
     R r_;
-    std::shared_ptr<partition_type> part_;
+    engine_type engine_;
     array lo_, hi_; // the bounds, stepped in place
-    std::vector<bound_state> lo_state_, hi_state_;
+    std::vector<detail::line_state> lo_state_, hi_state_;
     bool per_cell_ = false;
     std::vector<cache_block> cache_;              // per_ship layout
     std::vector<std::int32_t> slot_;              // per_cell layout: each ship's table slot
@@ -401,13 +323,10 @@ private:
     std::vector<int> flagged_;                    // the ships pass 2 redoes (room for all)
     std::vector<int> listed_;                     // the ships in slot 0, stepped by pass 2 every step
     std::vector<int> list_at_;                    // each ship's place in listed_ (-1: not listed)
-    std::array<std::vector<T>, t_count> table_;
-    std::array<std::vector<float>, 2> level_table_; // pass 1's levels, rounded inward: down, up
-    int table_first_ = 0;
+    table_type table_; // the step factors of every cell for dt_
     T t_;
     T dt_ = T(-1);
     Eigen::Index slow_ = 0, scalar_ = 0;
-    std::size_t max_events_ = 50'000'000;
 };
 
 template <class R, class Derived>

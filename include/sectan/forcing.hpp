@@ -8,18 +8,13 @@
 // integral, which stays accurate when a*tau is small (no 1/a^k cancellation) and never forms
 // absolute constants times exp(-a t).
 //
-// A type F models `sectan::ForcingModel` when it provides (T = F::scalar_type)
-//   T          f(t)                    the value
-//   T          f.response(a, tk, tau)  the convolution above; [tk, tk + tau] lies in one piece
-//   range<T>   f.range_on(t1, t2)      a rigorous enclosure of F on [t1, t2] (within one piece)
-//   T          f.next_break(t)         the first time > t where F or F' jumps (+inf if none)
-//   T          f.band(t)               half-width of the uncertainty band around F on the piece
-//                                      containing t (0 for exact closed forms)
-//   void       f.validate()            throws sectan::invalid_argument on bad parameters
-// Any other callable T(T) is accepted by `sectan::solve` and resampled into `sampled` pieces.
+// The ForcingModel concept and its optional members (piece_value, local, validate) are listed
+// in <sectan/concepts.hpp>.
 #pragma once
 
-#include <sectan/detail/numeric.hpp>
+#include <sectan/concepts.hpp>
+#include <sectan/numeric/kernels.hpp>
+#include <sectan/numeric/rounding.hpp>
 #include <sectan/error.hpp>
 
 #include <algorithm>
@@ -33,19 +28,6 @@
 
 namespace sectan {
 
-template <class F>
-concept ForcingModel = requires(const F& f, typename F::scalar_type t) {
-    { f(t) } -> std::convertible_to<typename F::scalar_type>;
-    { f.response(t, t, t) } -> std::convertible_to<typename F::scalar_type>;
-    { f.range_on(t, t) } -> std::same_as<detail::range<typename F::scalar_type>>;
-    { f.next_break(t) } -> std::convertible_to<typename F::scalar_type>;
-    { f.band(t) } -> std::convertible_to<typename F::scalar_type>;
-};
-
-/// Anything `sectan::solve` accepts as forcing: a ForcingModel or a plain callable T(T).
-template <class F, class T = double>
-concept Forcing = ForcingModel<std::remove_cvref_t<F>> || std::is_invocable_r_v<T, const F&, T>;
-
 namespace forcing {
 
 /// F(t) = value.
@@ -56,7 +38,7 @@ struct constant {
     [[nodiscard]] T operator()(T) const noexcept { return value; }
     [[nodiscard]] T piece_value(T) const noexcept { return value; }
     [[nodiscard]] T response(T a, T, T tau) const { return value * detail::decay_integral(a, tau); }
-    [[nodiscard]] detail::range<T> range_on(T, T) const noexcept { return {value, value}; }
+    [[nodiscard]] range<T> range_on(T, T) const noexcept { return {value, value}; }
     [[nodiscard]] T next_break(T) const noexcept { return detail::infinity<T>; }
     [[nodiscard]] T band(T) const noexcept { return T(0); }
     void validate() const { detail_check(value); }
@@ -78,7 +60,7 @@ struct polynomial_at;
 /// The values of a line at both ends of a time slab, as a range padded for their rounding.
 template <class T>
 [[nodiscard]] inline range<T> line_range(T v1, T v2) noexcept {
-    const T pad = T(8) * unit_roundoff<T> * std::max(abs_of(v1), abs_of(v2));
+    const T pad = rounding::monotone_range<T> * std::max(abs_of(v1), abs_of(v2));
     return widen(range<T>{std::min(v1, v2), std::max(v1, v2)}, pad);
 }
 } // namespace detail
@@ -118,16 +100,16 @@ struct polynomial {
     /// The engine works from one segment start at a time: keep the Taylor coefficients there.
     [[nodiscard]] detail::polynomial_at<T> local(T t) const { return {this, t}; }
     /// Interval Horner evaluation: rigorous up to rounding, which the pad covers.
-    [[nodiscard]] detail::range<T> range_on(T t1, T t2) const noexcept {
+    [[nodiscard]] range<T> range_on(T t1, T t2) const noexcept {
         using std::abs;
-        const detail::range<T> x{t1 - t_ref, t2 - t_ref};
-        detail::range<T> p{T(0), T(0)};
+        const range<T> x{t1 - t_ref, t2 - t_ref};
+        range<T> p{T(0), T(0)};
         T mag = T(0);
         for (auto it = coeffs.rbegin(); it != coeffs.rend(); ++it) {
             p = p * x + *it;
             mag = mag * std::max(abs(x.lo), abs(x.hi)) + abs(*it);
         }
-        return detail::widen(p, T(4) * T(coeffs.size() + 1) * detail::unit_roundoff<T> * mag);
+        return widen(p, numeric::rounding::polynomial_range<T>(coeffs.size()) * mag);
     }
     [[nodiscard]] T next_break(T) const noexcept { return detail::infinity<T>; }
     [[nodiscard]] T band(T) const noexcept { return T(0); }
@@ -187,7 +169,7 @@ struct linear {
         detail::monomial_convolutions(a, tau, 1, [&](int n, T in) { r += (n == 0 ? f0 : slope) * in; });
         return r;
     }
-    [[nodiscard]] detail::range<T> range_on(T t1, T t2) const noexcept { return detail::line_range((*this)(t1), (*this)(t2)); }
+    [[nodiscard]] range<T> range_on(T t1, T t2) const noexcept { return detail::line_range((*this)(t1), (*this)(t2)); }
     [[nodiscard]] T next_break(T) const noexcept { return detail::infinity<T>; }
     [[nodiscard]] T band(T) const noexcept { return T(0); }
     void validate() const {
@@ -220,14 +202,14 @@ struct sinusoid {
         const std::complex<T> k = detail::complex_decay_integral(a, omega, tau);
         return amplitude * (sin(th) * k.real() + cos(th) * k.imag());
     }
-    [[nodiscard]] detail::range<T> range_on(T t1, T t2) const noexcept {
+    [[nodiscard]] range<T> range_on(T t1, T t2) const noexcept {
         using std::abs;
         using std::ceil;
         using std::floor;
         constexpr T two_pi = T(2) * std::numbers::pi_v<T>;
         constexpr T half_pi = std::numbers::pi_v<T> / T(2);
         const T amp = abs(amplitude);
-        const T pad = T(16) * detail::unit_roundoff<T> * amp * (T(1) + abs(omega) * std::max(abs(t1), abs(t2)));
+        const T pad = numeric::rounding::sinusoid_range<T> * amp * (T(1) + abs(omega) * std::max(abs(t1), abs(t2)));
         if (abs(omega) * (t2 - t1) >= two_pi) return {-amp, amp};
         T th1 = omega * t1 + phase, th2 = omega * t2 + phase;
         if (th1 > th2) std::swap(th1, th2);
@@ -239,7 +221,7 @@ struct sinusoid {
         const bool has_dip = ceil((th1 + half_pi - slack) / two_pi) <= floor((th2 + half_pi + slack) / two_pi);
         if (has_peak) (amplitude >= T(0) ? hi : lo) = amplitude;
         if (has_dip) (amplitude >= T(0) ? lo : hi) = -amplitude;
-        return detail::widen(detail::range<T>{lo, hi}, pad);
+        return widen(range<T>{lo, hi}, pad);
     }
     [[nodiscard]] T next_break(T) const noexcept { return detail::infinity<T>; }
     [[nodiscard]] T band(T) const noexcept { return T(0); }
@@ -267,11 +249,11 @@ struct exponential {
     }
     /// A e^{r (t_k + tau)} * integral_0^tau e^{-(a + r) u} du: stable through a + r = 0.
     [[nodiscard]] T response(T a, T tk, T tau) const { return (*this)(tk + tau) * detail::decay_integral(a + rate, tau); }
-    [[nodiscard]] detail::range<T> range_on(T t1, T t2) const noexcept {
+    [[nodiscard]] range<T> range_on(T t1, T t2) const noexcept {
         const T v1 = (*this)(t1), v2 = (*this)(t2);
         using std::abs;
-        const T pad = T(8) * detail::unit_roundoff<T> * std::max(abs(v1), abs(v2)) * (T(1) + abs(rate) * std::max(abs(t1), abs(t2)));
-        return detail::widen(detail::range<T>{std::min(v1, v2), std::max(v1, v2)}, pad);
+        const T pad = numeric::rounding::monotone_range<T> * std::max(abs(v1), abs(v2)) * (T(1) + abs(rate) * std::max(abs(t1), abs(t2)));
+        return widen(range<T>{std::min(v1, v2), std::max(v1, v2)}, pad);
     }
     [[nodiscard]] T next_break(T) const noexcept { return detail::infinity<T>; }
     [[nodiscard]] T band(T) const noexcept { return T(0); }
@@ -323,7 +305,7 @@ struct piecewise_constant {
     /// The piece holding t as a lighter model (the engine works on it between two breaks).
     [[nodiscard]] constant<T> local(T t) const noexcept { return {(*this)(t)}; }
     [[nodiscard]] T response(T a, T tk, T tau) const { return (*this)(tk) * detail::decay_integral(a, tau); }
-    [[nodiscard]] detail::range<T> range_on(T t1, T) const noexcept {
+    [[nodiscard]] range<T> range_on(T t1, T) const noexcept {
         const T v = (*this)(t1);
         return {v, v};
     }
@@ -346,7 +328,7 @@ struct piecewise_linear {
     [[nodiscard]] T response(T a, T tk, T tau) const { return local(tk).response(a, tk, tau); }
     /// The piece holding t as a lighter model (the engine works on it between two breaks).
     [[nodiscard]] linear<T> local(T t) const noexcept { return {(*this)(t), slope(detail_pw::piece(times, t), t), t}; }
-    [[nodiscard]] detail::range<T> range_on(T t1, T t2) const noexcept {
+    [[nodiscard]] range<T> range_on(T t1, T t2) const noexcept {
         const auto k = detail_pw::piece(times, t1); // [t1, t2] lies in one piece: its line at t2
         return detail::line_range((*this)(t1), values[k] + slope(k, t1) * (t2 - times[k]));
     }
@@ -368,29 +350,6 @@ template <ForcingModel A, ForcingModel B>
 
 } // namespace forcing
 
-namespace detail {
-/// A non-owning ForcingModel view (what localize returns for a model without pieces).
-template <ForcingModel F>
-struct forcing_ref {
-    using scalar_type = typename F::scalar_type;
-    const F* f;
-    [[nodiscard]] scalar_type operator()(scalar_type t) const { return (*f)(t); }
-    [[nodiscard]] scalar_type response(scalar_type a, scalar_type tk, scalar_type tau) const { return f->response(a, tk, tau); }
-    [[nodiscard]] range<scalar_type> range_on(scalar_type t1, scalar_type t2) const { return f->range_on(t1, t2); }
-    [[nodiscard]] scalar_type next_break(scalar_type t) const { return f->next_break(t); }
-    [[nodiscard]] scalar_type band(scalar_type t) const { return f->band(t); }
-};
-/// The forcing on the piece holding t, as the lightest model that is exact there: breaks and
-/// piece searches are then out of the engine's inner loops.
-template <ForcingModel F>
-[[nodiscard]] auto localize(const F& f, typename F::scalar_type t) {
-    if constexpr (requires { f.local(t); })
-        return f.local(t);
-    else
-        return forcing_ref<F>{&f};
-}
-} // namespace detail
-
 namespace forcing {
 
 /// F = A + B.
@@ -403,7 +362,7 @@ struct sum {
     [[nodiscard]] scalar_type response(scalar_type k, scalar_type tk, scalar_type tau) const {
         return a.response(k, tk, tau) + b.response(k, tk, tau);
     }
-    [[nodiscard]] detail::range<scalar_type> range_on(scalar_type t1, scalar_type t2) const {
+    [[nodiscard]] range<scalar_type> range_on(scalar_type t1, scalar_type t2) const {
         return a.range_on(t1, t2) + b.range_on(t1, t2);
     }
     [[nodiscard]] scalar_type next_break(scalar_type t) const { return std::min(a.next_break(t), b.next_break(t)); }
@@ -423,7 +382,7 @@ struct scaled {
     G g;
     [[nodiscard]] scalar_type operator()(scalar_type t) const { return k * g(t); }
     [[nodiscard]] scalar_type response(scalar_type a, scalar_type tk, scalar_type tau) const { return k * g.response(a, tk, tau); }
-    [[nodiscard]] detail::range<scalar_type> range_on(scalar_type t1, scalar_type t2) const { return k * g.range_on(t1, t2); }
+    [[nodiscard]] range<scalar_type> range_on(scalar_type t1, scalar_type t2) const { return k * g.range_on(t1, t2); }
     [[nodiscard]] scalar_type next_break(scalar_type t) const { return g.next_break(t); }
     [[nodiscard]] scalar_type band(scalar_type t) const {
         using std::abs;
@@ -457,13 +416,6 @@ template <ForcingModel G>
 }
 
 } // namespace forcing
-
-namespace detail {
-template <class F>
-void validate_forcing(const F& f) {
-    if constexpr (requires { f.validate(); }) f.validate();
-}
-} // namespace detail
 
 /// The times strictly inside (t0, t1) where f or its slope jumps (empty for plain callables).
 template <class F, class T>

@@ -7,7 +7,7 @@
 // solution of y' + R(y) = F(t) (more resistance, less speed), the line below R the UPPER bound.
 #pragma once
 
-#include <sectan/detail/numeric.hpp>
+#include <sectan/numeric/roots.hpp>
 #include <sectan/error.hpp>
 #include <sectan/resistance.hpp>
 

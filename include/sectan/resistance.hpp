@@ -1,36 +1,12 @@
 // sectan: resistance models R(y) and the concept a user resistance must model.
 //
-// A type R models `sectan::Resistance<R, T>` when, for a speed y of scalar type T, it provides
-//
-//   T         r.value(y)              R(y)
-//   T         r.derivative(y)         R'(y)
-//   curvature r.curvature_on(lo, hi)  the sign of R'' on [lo, hi]: convex, concave, linear, or
-//                                     mixed when it changes sign (or is not known) there.
-//
-// `curvature_on` must be rigorous: "convex" is a promise that R'' >= 0 on the whole interval,
-// because the bracket's guarantee rests on it. Optional members, used when present:
-//
-//   T              r.domain_min()                   smallest y where R is defined (default: -inf)
-//   std::vector<T> r.split_points()                 where the curvature changes sign; the
-//                                                   partition always puts an edge there
-//   T              r.tangent_point(a, lo, hi)       y in [lo, hi] with R'(y) = a (closed form);
-//                                                   return NaN to fall back to the root finder
-//   T              r.second_derivative_bound(lo, hi)  a bound on |R''| on [lo, hi]: lets the
-//                                                   engine bracket intervals of mixed curvature
-//   void           r.validate()                     throws sectan::invalid_argument on bad data
-//
-// A minimal user resistance (see examples/custom_resistance.cpp):
-//
-//   struct exp_drag {                       // R(y) = c * (exp(k y) - 1), convex for c, k > 0
-//       double c, k;
-//       double value(double y) const { return c * std::expm1(k * y); }
-//       double derivative(double y) const { return c * k * std::exp(k * y); }
-//       sectan::curvature curvature_on(double, double) const { return sectan::curvature::convex; }
-//   };
-//   static_assert(sectan::Resistance<exp_drag>);
+// The Resistance concept and its optional members are listed in <sectan/concepts.hpp>; the laws
+// here model it with most optional members (domain, split points, tangent points in closed form,
+// R'' and its bounds) so the engine never needs a fallback for them.
 #pragma once
 
-#include <sectan/detail/numeric.hpp>
+#include <sectan/concepts.hpp>
+#include <sectan/numeric/rounding.hpp>
 #include <sectan/error.hpp>
 
 #include <cmath>
@@ -41,16 +17,6 @@
 #include <vector>
 
 namespace sectan {
-
-/// The sign of R'' on an interval.
-enum class curvature { linear, convex, concave, mixed };
-
-template <class R, class T = double>
-concept Resistance = requires(const R& r, T y) {
-    { r.value(y) } -> std::convertible_to<T>;
-    { r.derivative(y) } -> std::convertible_to<T>;
-    { r.curvature_on(y, y) } -> std::same_as<curvature>;
-};
 
 namespace detail {
 template <class T>
@@ -226,7 +192,7 @@ public:
         // An interval that ends at an inflection point (an edge found to the last ulp) has an
         // enclosure reaching past 0 only by its rounding pad: R'' has one sign there, but for a
         // sliver of a few ulps of y whose effect is far below any rounding of the bracket.
-        const T slack = T(1e3) * T(terms_.size()) * detail::unit_roundoff<T> * max_term(lo, hi);
+        const T slack = numeric::rounding::curvature_slack<T>(terms_.size()) * max_term(lo, hi);
         if (r.hi <= slack && r.lo < -slack * T(1e3)) return curvature::concave;
         if (r.lo >= -slack && r.hi > slack * T(1e3)) return curvature::convex;
         return curvature::mixed;
@@ -249,25 +215,25 @@ public:
 
 private:
     /// Enclosure of y^(-q_min) R''(y) on [lo, hi], lo >= 0, q_min the smallest exponent of R''.
-    [[nodiscard]] detail::range<T> scaled_second_derivative_range(T lo, T hi) const {
+    [[nodiscard]] range<T> scaled_second_derivative_range(T lo, T hi) const {
         using std::pow;
         T qmin = T(0);
         for (const auto& t : terms_)
             if (t.p != T(0) && t.p != T(1) && t.c != T(0)) qmin = std::min(qmin, t.p - T(2));
         if (qmin == T(0)) return second_derivative_range(lo, hi);
-        detail::range<T> sum{T(0), T(0)};
+        range<T> sum{T(0), T(0)};
         T mag = T(0);
         for (const auto& t : terms_) {
             if (t.p == T(0) || t.p == T(1) || t.c == T(0)) continue;
             const T k = t.c * t.p * (t.p - T(1));
             const T q = t.p - T(2) - qmin; // >= 0: monotone and finite on [lo, hi]
             const T a = q == T(0) ? T(1) : pow(lo, q), b = q == T(0) ? T(1) : pow(hi, q);
-            const detail::range<T> term = k * detail::range<T>{std::min(a, b), std::max(a, b)};
+            const range<T> term = k * range<T>{std::min(a, b), std::max(a, b)};
             sum = sum + term;
             mag = std::max({mag, detail::abs_of(term.lo), detail::abs_of(term.hi)});
         }
         if (!detail::is_finite(sum.lo) || !detail::is_finite(sum.hi)) return {-detail::infinity<T>, detail::infinity<T>};
-        const T pad = T(8) * T(terms_.size()) * detail::unit_roundoff<T> * mag;
+        const T pad = numeric::rounding::power_sum<T>(terms_.size()) * mag;
         return {sum.lo == T(0) ? T(0) : sum.lo - pad, sum.hi == T(0) ? T(0) : sum.hi + pad};
     }
 
@@ -287,30 +253,30 @@ private:
 
     // Rigorous enclosure of R'' on [lo, hi]: each term k*y^q is monotone on a half-line, so its
     // range is spanned by the end points (and 0 when an integer power straddles 0).
-    [[nodiscard]] detail::range<T> second_derivative_range(T lo, T hi) const {
+    [[nodiscard]] range<T> second_derivative_range(T lo, T hi) const {
         using std::pow;
-        detail::range<T> sum{T(0), T(0)};
+        range<T> sum{T(0), T(0)};
         T mag = T(0); // largest finite end, for the rounding pad
         for (const auto& t : terms_) {
             if (t.p == T(0) || t.p == T(1) || t.c == T(0)) continue;
             const T k = t.c * t.p * (t.p - T(1));
             const T q = t.p - T(2);
-            detail::range<T> m;
+            range<T> m;
             if (q == T(0)) {
                 m = {T(1), T(1)};
             } else {
                 const T a = pow(lo, q), b = pow(hi, q); // y^q with q < 0 is +inf at 0: keep it, it has a sign
                 m = {std::min(a, b), std::max(a, b)};
-                if (lo < T(0) && hi > T(0)) m = detail::hull(m, detail::range<T>{T(0), T(0)});
+                if (lo < T(0) && hi > T(0)) m = hull(m, range<T>{T(0), T(0)});
             }
             if (!(m.lo == m.lo) || !(m.hi == m.hi)) return {-detail::infinity<T>, detail::infinity<T>}; // NaN: unknown
-            const detail::range<T> term = k * m;
+            const range<T> term = k * m;
             sum = sum + term;
             if (!(sum.lo == sum.lo) || !(sum.hi == sum.hi)) return {-detail::infinity<T>, detail::infinity<T>};
             for (T v : {term.lo, term.hi})
                 if (detail::is_finite(v)) mag = std::max(mag, detail::abs_of(v));
         }
-        const T pad = T(8) * T(terms_.size()) * detail::unit_roundoff<T> * mag;
+        const T pad = numeric::rounding::power_sum<T>(terms_.size()) * mag;
         return {sum.lo == T(0) ? T(0) : sum.lo - pad, sum.hi == T(0) ? T(0) : sum.hi + pad};
     }
 
@@ -351,28 +317,5 @@ private:
     std::vector<T> inflections_;
 };
 
-namespace detail {
-template <class R, class T>
-[[nodiscard]] T domain_min_of(const R& r) {
-    if constexpr (requires { r.domain_min(); })
-        return T(r.domain_min());
-    else
-        return -infinity<T>;
-}
-template <class R, class T>
-[[nodiscard]] std::vector<T> split_points_of(const R& r) {
-    if constexpr (requires { r.split_points(); }) {
-        std::vector<T> out;
-        for (auto s : r.split_points()) out.push_back(T(s));
-        return out;
-    } else {
-        return {};
-    }
-}
-template <class R>
-void validate_resistance(const R& r) {
-    if constexpr (requires { r.validate(); }) r.validate();
-}
-} // namespace detail
 
 } // namespace sectan

@@ -60,7 +60,7 @@ public:
         T width_band;
         [[nodiscard]] T operator()(T t) const noexcept { return horner(c, t - t0); }
         [[nodiscard]] T response(T a, T tk, T tau) const { return cubic_response(c, t0, a, tk, tau); }
-        [[nodiscard]] detail::range<T> range_on(T t1, T t2) const noexcept { return cubic_range(c, t0, t1, t2); }
+        [[nodiscard]] range<T> range_on(T t1, T t2) const noexcept { return cubic_range(c, t0, t1, t2); }
         [[nodiscard]] T next_break(T) const noexcept { return detail::infinity<T>; }
         [[nodiscard]] T band(T) const noexcept { return width_band; }
     };
@@ -82,21 +82,21 @@ public:
         detail::monomial_convolutions(a, tau, 3, [&](int n, T in) { r += c[static_cast<std::size_t>(n)] * in; });
         return r;
     }
-    [[nodiscard]] detail::range<T> range_on(T t1, T t2) const noexcept {
+    [[nodiscard]] range<T> range_on(T t1, T t2) const noexcept {
         const panel& p = at(t1);
         return cubic_range(p.c, p.t, t1, t2);
     }
-    static detail::range<T> cubic_range(const std::array<T, 4>& pc, T pt, T t1, T t2) noexcept {
+    static range<T> cubic_range(const std::array<T, 4>& pc, T pt, T t1, T t2) noexcept {
         using std::abs;
         const struct { T t; const std::array<T, 4>& c; } p{pt, pc};
-        const detail::range<T> x{t1 - p.t, t2 - p.t};
-        detail::range<T> v{p.c[3], p.c[3]};
+        const range<T> x{t1 - p.t, t2 - p.t};
+        range<T> v{p.c[3], p.c[3]};
         T mag = abs(p.c[3]);
         for (int k = 2; k >= 0; --k) {
             v = v * x + p.c[static_cast<std::size_t>(k)];
             mag = mag * std::max(abs(x.lo), abs(x.hi)) + abs(p.c[static_cast<std::size_t>(k)]);
         }
-        return detail::widen(v, T(16) * detail::unit_roundoff<T> * mag);
+        return widen(v, numeric::rounding::sampled_range<T> * mag);
     }
     [[nodiscard]] T next_break(T t) const noexcept {
         auto it = std::upper_bound(panels_.begin(), panels_.end(), t, [](T v, const panel& p) { return v < p.t; });
@@ -152,7 +152,7 @@ private:
             hi = std::max(hi, v);
             mag = std::max(mag, abs(v));
         }
-        T band = T(2) * err + T(64) * detail::unit_roundoff<T> * mag;
+        T band = T(2) * err + numeric::rounding::sampled_band<T> * mag;
         // A panel whose checks disagree wildly (a jump) keeps the whole spread of its samples.
         if (err > T(0.25) * (hi - lo) && hi > lo) band = std::max(band, T(2) * (hi - lo) + T(2) * err);
         return {p, c, band};

@@ -1,7 +1,10 @@
 // sectan: a solved bracket [lower(t), upper(t)] of the solution of y' + R(y) = F(t).
 #pragma once
 
-#include <sectan/detail/tracker.hpp>
+#include <sectan/concepts.hpp>
+#include <sectan/engine/closed_form.hpp>
+#include <sectan/numeric/kernels.hpp>
+#include <sectan/numeric/rounding.hpp>
 #include <sectan/segment.hpp>
 
 #include <Eigen/Core>
@@ -25,12 +28,37 @@ struct interval {
     curvature kind;
 };
 
+template <class T, class F>
+class solution;
+
+namespace detail {
+/// Fills a solution piece by piece (what sectan::solve does) and hands it over, indexed, once:
+/// a solution is never seen half-built and cannot be changed afterwards.
+template <class T, class F>
+class solution_builder {
+public:
+    solution_builder(F forcing, T t0, T t_end);
+    /// Where a tracker records the segments of bound b, and both bounds' events.
+    [[nodiscard]] std::vector<segment<T>>& segments(bound b) noexcept;
+    [[nodiscard]] std::vector<switch_event<T>>& events() noexcept;
+    [[nodiscard]] const F& forcing() const noexcept;
+    void add_interval(const interval<T>& c);
+    void set_max_width(T w) noexcept;
+    /// The finished solution (its time index built).
+    [[nodiscard]] solution<T, F> finish() &&;
+
+private:
+    solution<T, F> sol_;
+};
+} // namespace detail
+
 /// The result of sectan::solve: both bounds as piecewise closed forms, evaluable anywhere in
-/// [t0, t_end] in O(log segments) without allocating.
+/// [t0, t_end] in O(log segments) without allocating. Times within a few ulps outside [t0, t_end]
+/// (an end time computed another way, e.g. T * 200 / 200.0) are taken as that end:
+/// end_slack() says how far.
 template <class T, class F>
 class solution {
 public:
-    solution(F forcing, T t0, T t_end) : forcing_(std::move(forcing)), t0_(t0), t_end_(t_end) {}
 
     [[nodiscard]] T lower(T t) const { return eval(bound::lower, t); }
     [[nodiscard]] T upper(T t) const { return eval(bound::upper, t); }
@@ -64,12 +92,18 @@ public:
     /// The forcing as the engine used it (a resampled callable is a forcing::sampled).
     [[nodiscard]] const F& forcing() const noexcept { return forcing_; }
 
-    // Filled by sectan::solve.
-    std::vector<segment<T>> lower_, upper_;
-    std::vector<switch_event<T>> events_;
-    std::vector<interval<T>> intervals_;
-    T max_width_ = T(0);
-    /// Builds the search index of the segments' start times (sectan::solve calls it last).
+    /// How far outside [t0, t_end] a time is still taken as the nearer end: 4 ulps of the larger
+    /// of |t0|, |t_end| (and of 1).
+    [[nodiscard]] T end_slack() const noexcept {
+        using std::abs;
+        return numeric::rounding::end_time<T> * std::max({abs(t0_), abs(t_end_), T(1)});
+    }
+
+private:
+    friend class detail::solution_builder<T, F>;
+    solution(F forcing, T t0, T t_end) : forcing_(std::move(forcing)), t0_(t0), t_end_(t_end) {}
+
+    /// Builds the search index of the segments' start times (the builder's last step).
     void index() {
         for (auto [segs, starts] : {std::pair{&lower_, &lower_starts_}, std::pair{&upper_, &upper_starts_}}) {
             starts->resize(segs->size());
@@ -77,25 +111,21 @@ public:
         }
     }
 
-private:
-    /// Start times alone, contiguous: a random look-up touches 8 bytes per probe, not a segment.
-    std::vector<T> lower_starts_, upper_starts_;
-
     [[nodiscard]] const segment<T>& find(const std::vector<segment<T>>& segs, T t) const {
         const std::vector<T>& starts = &segs == &lower_ ? lower_starts_ : upper_starts_;
-        if (starts.size() != segs.size()) { // not indexed (a solution filled by hand)
-            auto it = std::upper_bound(segs.begin(), segs.end(), t, [](T v, const segment<T>& s) { return v < s.t_start; });
-            return it == segs.begin() ? segs.front() : *(it - 1);
-        }
         const auto it = std::upper_bound(starts.begin(), starts.end(), t);
         return segs[it == starts.begin() ? 0 : static_cast<std::size_t>(it - starts.begin()) - 1];
     }
-    void check_time(T t) const {
-        if (!(t >= t0_ && t <= t_end_))
-            throw invalid_argument(detail::message("t = ", t, " is outside the solved interval [", t0_, ", ", t_end_, "]"));
+    /// t itself, or the nearer end when t lies within end_slack() outside [t0, t_end].
+    [[nodiscard]] T checked_time(T t) const {
+        if (t >= t0_ && t <= t_end_) return t;
+        const T slack = end_slack();
+        if (t < t0_ && t >= t0_ - slack) return t0_;
+        if (t > t_end_ && t <= t_end_ + slack) return t_end_;
+        throw invalid_argument(detail::message("t = ", t, " is outside the solved interval [", t0_, ", ", t_end_, "]"));
     }
     [[nodiscard]] T eval(bound b, T t) const {
-        check_time(t);
+        t = checked_time(t);
         const auto& segs = segments(b);
         return detail::segment_value(find(segs, t), forcing_, b, t);
     }
@@ -105,8 +135,12 @@ private:
         Eigen::Array<T, Eigen::Dynamic, 1> out(ts.size());
         std::size_t k = 0;
         for (Eigen::Index i = 0; i < ts.size();) {
-            const T t = T(ts(i));
-            check_time(t);
+            const T t = checked_time(T(ts(i)));
+            if (!(t == T(ts(i)))) { // taken as an end: evaluated there, alone
+                out(i) = detail::segment_value(find(segs, t), forcing_, b, t);
+                ++i;
+                continue;
+            }
             // Walk forward for sorted input, fall back to bisection otherwise.
             if (!(k < segs.size() && t >= segs[k].t_start && (k + 1 == segs.size() || t < segs[k + 1].t_start))) {
                 if (k + 1 < segs.size() && t >= segs[k + 1].t_start && (k + 2 == segs.size() || t < segs[k + 2].t_start))
@@ -130,7 +164,7 @@ private:
     template <class Derived>
     void eval_run(const segment<T>& s, bound b, const Eigen::ArrayBase<Derived>& ts, Eigen::Index i, Eigen::Index j,
                   Eigen::Array<T, Eigen::Dynamic, 1>& out) const {
-        if constexpr (detail::piecewise_constant_forcing<F, T> && std::is_floating_point_v<T>) {
+        if constexpr (PiecewiseConstantForcing<F, T> && std::is_floating_point_v<T>) {
             if (s.kind == motion::moving && j - i >= 4) {
                 const T sg = b == bound::lower ? T(-1) : T(1);
                 const T a = s.slope;
@@ -162,6 +196,42 @@ private:
     F forcing_;
     T t0_;
     T t_end_;
+    std::vector<segment<T>> lower_, upper_;
+    std::vector<switch_event<T>> events_;
+    std::vector<interval<T>> intervals_;
+    T max_width_ = T(0);
+    /// Start times alone, contiguous: a random look-up touches 8 bytes per probe, not a segment.
+    std::vector<T> lower_starts_, upper_starts_;
 };
+
+namespace detail {
+template <class T, class F>
+solution_builder<T, F>::solution_builder(F forcing, T t0, T t_end) : sol_(std::move(forcing), t0, t_end) {}
+template <class T, class F>
+std::vector<segment<T>>& solution_builder<T, F>::segments(bound b) noexcept {
+    return b == bound::lower ? sol_.lower_ : sol_.upper_;
+}
+template <class T, class F>
+std::vector<switch_event<T>>& solution_builder<T, F>::events() noexcept {
+    return sol_.events_;
+}
+template <class T, class F>
+const F& solution_builder<T, F>::forcing() const noexcept {
+    return sol_.forcing_;
+}
+template <class T, class F>
+void solution_builder<T, F>::add_interval(const interval<T>& c) {
+    sol_.intervals_.push_back(c);
+}
+template <class T, class F>
+void solution_builder<T, F>::set_max_width(T w) noexcept {
+    sol_.max_width_ = w;
+}
+template <class T, class F>
+solution<T, F> solution_builder<T, F>::finish() && {
+    sol_.index();
+    return std::move(sol_);
+}
+} // namespace detail
 
 } // namespace sectan

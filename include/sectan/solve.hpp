@@ -1,10 +1,12 @@
 // sectan: solve y' + R(y) = F(t), y(t0) = y0 on [t0, t_end] as a guaranteed bracket.
 #pragma once
 
-#include <sectan/detail/partition.hpp>
-#include <sectan/detail/tracker.hpp>
-#include <sectan/detail/width.hpp>
+#include <sectan/concepts.hpp>
+#include <sectan/engine/checks.hpp>
+#include <sectan/engine/engine.hpp>
+#include <sectan/engine/width.hpp>
 #include <sectan/forcing.hpp>
+#include <sectan/options.hpp>
 #include <sectan/sampled_forcing.hpp>
 #include <sectan/solution.hpp>
 
@@ -16,108 +18,45 @@
 
 namespace sectan {
 
-/// How to partition y. Set width_tol (adaptive) or edges (explicit), not both; neither means
-/// width_tol = 1e-6.
-struct options {
-    /// Adaptive mode: upper(t) - lower(t) <= width_tol for every t in [t0, t_end].
-    std::optional<double> width_tol;
-    /// Explicit mode: the edges of the sub-intervals (strictly increasing, at least two), extended
-    /// beyond the outermost ones by intervals of the adjacent width.
-    std::vector<double> edges;
-    /// Where the adaptive partition starts (default: y0). Steppers and fleets that share an
-    /// anchor use exactly the same sub-intervals.
-    std::optional<double> anchor;
-    /// Time scale of the strip measure: where R' is so small that the bracket would not contract
-    /// within this time, sub-intervals are sized by (b - B) * horizon instead of (b - B) / a.
-    /// Default: t_end - t0 for solve, 3600 s for a stepper; give both the same value to make a
-    /// stepper reproduce solve.
-    std::optional<double> horizon;
-    /// Band allowed when a plain callable is resampled (0: derived from width_tol).
-    double forcing_tol = 0.0;
-    /// Safety limits: they turn a blow-up or endless switching into a clear error.
-    std::size_t max_intervals = 1'000'000;
-    std::size_t max_segments = 50'000'000;
-    /// Adaptive mode: how often the partition may be refined (each time 2x finer) to meet width_tol.
-    int max_refinements = 10;
-};
-
 namespace detail {
 
-template <class T>
-void require_finite_arg(T v, const char* name) {
-    if (!is_finite(v)) throw invalid_argument(message(name, " = ", v, " must be finite"));
-}
-
-inline void validate_options(const options& o) {
-    if (o.width_tol && !o.edges.empty())
-        throw invalid_argument("options: set either width_tol (adaptive) or edges (explicit partition), not both");
-    if (o.width_tol && !(*o.width_tol > 0.0 && std::isfinite(*o.width_tol)))
-        throw invalid_argument(message("options.width_tol = ", *o.width_tol, " must be a finite number > 0"));
-    if (!o.edges.empty()) {
-        if (o.edges.size() < 2) throw invalid_argument("options.edges needs at least two edges");
-        for (std::size_t i = 0; i < o.edges.size(); ++i) {
-            if (!std::isfinite(o.edges[i])) throw invalid_argument(message("options.edges[", i, "] = ", o.edges[i], " must be finite"));
-            if (i > 0 && !(o.edges[i] > o.edges[i - 1]))
-                throw invalid_argument(message("options.edges must be strictly increasing, but edges[", i, "] = ", o.edges[i],
-                                               " <= edges[", i - 1, "] = ", o.edges[i - 1]));
-        }
-    }
-    if (o.horizon && !(*o.horizon > 0.0 && std::isfinite(*o.horizon)))
-        throw invalid_argument(message("options.horizon = ", *o.horizon, " must be a finite number > 0"));
-    if (!(o.forcing_tol >= 0.0)) throw invalid_argument(message("options.forcing_tol = ", o.forcing_tol, " must be >= 0"));
-}
-
-/// The cell a bound starting at y0 uses (on an edge: the one the solution moves into).
-template <class T, class R>
-int start_cell(partition<T, R>& part, const options& o, T y0, T direction) {
-    if (!o.anchor) return part.start(y0, direction);
-    require_finite_arg(T(*o.anchor), "options.anchor");
-    (void)part.start(T(*o.anchor), T(0));
-    return part.locate(y0, direction);
-}
-
+/// One solve on the engine of the given refinement (adaptive mode: cells for 0.9 width_tol / 4^k).
 template <class T, class R, class FM>
-solution<T, FM> solve_once(const R& r, const FM& f, T t0, T y0, T t_end, const options& o, T target, T tol) {
-    const T horizon = o.horizon ? T(*o.horizon) : t_end - t0;
-    std::vector<T> edges(o.edges.begin(), o.edges.end());
-    partition<T, R> part = edges.empty() ? partition<T, R>(r, target, horizon) : partition<T, R>(r, std::move(edges), horizon);
-    part.max_cells = o.max_intervals;
-    part.pad_scale = T(100) * tol;
+solution<T, FM> solve_once(const R& r, const FM& f, T t0, T y0, T t_end, const options& o, int refinement) {
+    engine<T, R> eng = make_engine<T>(r, o, t_end - t0, refinement);
     const T f0 = T(f(t0));
-    if (!is_finite(f0)) throw forcing_error(message("the forcing is ", f0, " at t = ", t0));
-    const int k0 = start_cell(part, o, y0, f0 - T(r.value(y0)));
-    solution<T, FM> sol(f, t0, t_end);
+    check_forcing_value(f0, t0);
+    const int k0 = eng.start(y0, f0 - T(r.value(y0)));
+    solution_builder<T, FM> sol(f, t0, t_end);
     std::size_t lower_events = 0;
     for (bound b : {bound::lower, bound::upper}) {
-        tracker<T, R> tr(part, b, t0, y0, k0);
-        tr.max_events = o.max_segments;
-        tr.record(b == bound::lower ? &sol.lower_ : &sol.upper_, &sol.events_);
+        auto tr = eng.bound_at(b, t0, y0, k0);
+        tr.record(&sol.segments(b), &sol.events());
         tr.advance(f, t_end);
-        if (b == bound::lower) lower_events = sol.events_.size();
+        if (b == bound::lower) lower_events = sol.events().size();
     }
     // Each bound records its events in time order: one stable merge orders them all.
-    std::inplace_merge(sol.events_.begin(), sol.events_.begin() + static_cast<std::ptrdiff_t>(lower_events), sol.events_.end(),
+    auto& events = sol.events();
+    std::inplace_merge(events.begin(), events.begin() + static_cast<std::ptrdiff_t>(lower_events), events.end(),
                        [](const auto& a, const auto& b) { return a.t < b.t; });
-    for (const auto& c : part.cells()) sol.intervals_.push_back({c.lo, c.hi, c.slope, c.above, c.below, c.kind});
-    sol.max_width_ = width_certifier<T, R, FM>(sol.forcing(), sol.lower_, sol.upper_).max_width(tol, o.edges.empty() ? 24 : 6);
-    sol.index();
-    return sol;
+    for (const auto& c : eng.cells().cells()) sol.add_interval({c.lo, c.hi, c.slope, c.above, c.below, c.kind});
+    const width_certifier<T, R, FM> width(sol.forcing(), sol.segments(bound::lower), sol.segments(bound::upper));
+    sol.set_max_width(width.max_width(eng.width_tol(), eng.adaptive() ? 24 : 6));
+    return std::move(sol).finish();
 }
 
 /// The refinement loop. `give_up(sol)` is asked after each solve that misses width_tol; when it
 /// says yes, that solution is returned as it is (its max_width() > width_tol tells the caller).
 template <class T, class R, class FM, class GiveUp>
 auto refine(const R& r, const FM& f, T t0, T y0, T t_end, const options& o, GiveUp&& give_up) {
-    if (!o.edges.empty()) return solve_once(r, f, t0, y0, t_end, o, T(0), T(0));
+    if (!o.edges.empty()) return solve_once(r, f, t0, y0, t_end, o, 0);
     const T tol = T(o.width_tol.value_or(1e-6));
-    T target = tol * T(0.9);
     for (int k = 0;; ++k) {
-        auto sol = solve_once(r, f, t0, y0, t_end, o, target, tol);
+        auto sol = solve_once(r, f, t0, y0, t_end, o, k);
         if (sol.max_width() <= tol || give_up(sol)) return sol;
         if (k >= o.max_refinements)
             throw solver_error(message("width_tol = ", tol, " not reached after ", k, " refinements (certified width ", sol.max_width(),
                                        "): the forcing's band or a non-contracting resistance keeps the bracket wider"));
-        target /= T(4);
     }
 }
 
@@ -142,18 +81,13 @@ template <class S, class T>
 template <class R, class F, class T>
     requires Resistance<R, T> && Forcing<F, T>
 [[nodiscard]] auto solve(const R& r, const F& f, T t0, T y0, T t_end, const options& o = {}) {
+    // Checked here as well as by make_engine, so bad input fails before a callable is resampled.
     detail::validate_options(o);
-    detail::require_finite_arg(t0, "t0");
-    detail::require_finite_arg(y0, "y0");
-    detail::require_finite_arg(t_end, "t_end");
-    if (!(t_end > t0)) throw invalid_argument(detail::message("t_end = ", t_end, " must be > t0 = ", t0));
-    detail::validate_resistance(r);
-    const T dmin = detail::domain_min_of<R, T>(r);
-    if (y0 < dmin)
-        throw invalid_argument(detail::message("y0 = ", y0, " is outside the resistance's domain y >= ", dmin,
-                                               " (a non-integer exponent needs y >= 0; use signed_power_law astern)"));
+    detail::require_time_span(t0, t_end);
+    sectan::validate_model(r);
+    detail::require_in_domain(y0, detail::domain_min_of<R, T>(r), "y0");
     if constexpr (ForcingModel<std::remove_cvref_t<F>>) {
-        detail::validate_forcing(f);
+        sectan::validate_model(f);
         return detail::solve_model(r, f, t0, y0, t_end, o);
     } else {
         // Resample the callable with a band far below the width it could cause (~2 band / a).

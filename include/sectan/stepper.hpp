@@ -15,10 +15,11 @@
 // partition from several threads at once is not safe.
 #pragma once
 
-#include <sectan/detail/partition.hpp>
-#include <sectan/detail/tracker.hpp>
+#include <sectan/concepts.hpp>
+#include <sectan/engine/checks.hpp>
+#include <sectan/engine/engine.hpp>
 #include <sectan/forcing.hpp>
-#include <sectan/solve.hpp>
+#include <sectan/options.hpp>
 
 #include <memory>
 
@@ -29,14 +30,13 @@ enum class step_status { ok, invalid_argument, domain_error, blow_up, failed };
 
 template <class T, class R>
 class stepper {
-    using partition_type = detail::partition<T, R>;
-    using tracker_type = detail::tracker<T, R>;
+    using engine_type = detail::engine<T, R>;
+    using partition_type = typename engine_type::partition_type;
+    using tracker_type = typename engine_type::tracker_type;
 
 public:
     /// A bracket at y(t0) = y0 (width 0). options as for sectan::solve.
     stepper(R r, T y0, const options& o = {}, T t0 = T(0)) : r_(std::move(r)), options_(o) {
-        detail::validate_options(o);
-        detail::require_finite_arg(y0, "y0");
         detail::require_finite_arg(t0, "t0");
         init(t0, y0, y0);
     }
@@ -44,16 +44,9 @@ public:
     /// Another ship of the same hull starting at (t0, y0): shares the prototype's partition (and
     /// what prebuild() made), so a fleet of steppers builds the sub-intervals once.
     stepper(const stepper& prototype, T y0, T t0) : stepper(prototype) {
-        detail::require_finite_arg(y0, "y0");
+        engine_.require_start(y0, "y0");
         detail::require_finite_arg(t0, "t0");
-        if (y0 < part_->domain_min())
-            throw invalid_argument(detail::message("y0 = ", y0, " is outside the resistance's domain y >= ", part_->domain_min()));
-        const int k = part_->locate(y0);
-        lo_ = tracker_type(*part_, bound::lower, t0, y0, k);
-        hi_ = tracker_type(*part_, bound::upper, t0, y0, k);
-        lo_.max_events = hi_.max_events = options_.max_segments;
-        lo_cache_ = {};
-        hi_cache_ = {};
+        seat(t0, y0, y0, engine_.locate(y0));
     }
 
     /// Advances by dt with the forcing F held constant over [t, t + dt].
@@ -108,8 +101,8 @@ public:
     }
 
     /// Creates the sub-intervals covering [y_lo, y_hi] now, so that steps inside never allocate.
-    void prebuild(T y_lo, T y_hi) { part_->cover(y_lo, y_hi); }
-    [[nodiscard]] std::size_t intervals() const noexcept { return part_->size(); }
+    void prebuild(T y_lo, T y_hi) { engine_.cells().cover(y_lo, y_hi); }
+    [[nodiscard]] std::size_t intervals() const noexcept { return engine_.cells().size(); }
 
     /// The full state: restoring it and stepping on gives exactly what stepping on from here gives.
     struct checkpoint_type {
@@ -117,12 +110,12 @@ public:
         R resistance;
         typename tracker_type::state lower, upper;
     };
-    [[nodiscard]] checkpoint_type checkpoint() const { return {part_, r_, lo_.save(), hi_.save()}; }
+    [[nodiscard]] checkpoint_type checkpoint() const { return {engine_.shared(), r_, lo_.save(), hi_.save()}; }
     void restore(const checkpoint_type& c) {
-        part_ = c.part;
+        engine_.adopt(c.part);
         r_ = c.resistance;
-        lo_.rebind(*part_);
-        hi_.rebind(*part_);
+        lo_.rebind(engine_.cells());
+        hi_.rebind(engine_.cells());
         lo_.load(c.lower);
         hi_.load(c.upper);
         lo_cache_ = {};
@@ -130,35 +123,31 @@ public:
     }
 
 private:
+    /// The engine for r_ (a new partition), the bounds at (t0, [y_lo, y_hi]).
     void init(T t0, T y_lo, T y_hi) {
-        detail::validate_resistance(r_);
-        const T dmin = detail::domain_min_of<R, T>(r_);
-        if (y_lo < dmin)
-            throw invalid_argument(detail::message("y0 = ", y_lo, " is outside the resistance's domain y >= ", dmin));
-        const T tol = T(options_.width_tol.value_or(1e-6));
         // The time scale only enters the strip measure where R' is tiny (options.horizon).
-        const T horizon = T(options_.horizon.value_or(3600.0));
-        std::vector<T> edges(options_.edges.begin(), options_.edges.end());
-        part_ = edges.empty() ? std::make_shared<partition_type>(r_, tol * T(0.9), horizon)
-                              : std::make_shared<partition_type>(r_, std::move(edges), horizon);
-        part_->max_cells = options_.max_intervals;
-        part_->pad_scale = T(100) * tol; // as solve does
-        (void)part_->start(options_.anchor ? T(*options_.anchor) : y_lo, T(0));
-        lo_ = tracker_type(*part_, bound::lower, t0, y_lo, part_->locate(y_lo));
-        hi_ = tracker_type(*part_, bound::upper, t0, y_hi, part_->locate(y_hi));
-        lo_.max_events = hi_.max_events = options_.max_segments;
+        engine_type e = detail::make_engine<T>(r_, options_, T(3600));
+        e.require_start(y_lo, "y0");
+        const int k = e.start(y_lo, T(0));
+        engine_ = std::move(e);
+        seat(t0, y_lo, y_hi, k, engine_.locate(y_hi));
+    }
+    void seat(T t0, T y_lo, T y_hi, int k_lo, int k_hi) {
+        lo_ = engine_.bound_at(bound::lower, t0, y_lo, k_lo);
+        hi_ = engine_.bound_at(bound::upper, t0, y_hi, k_hi);
         lo_cache_ = {};
         hi_cache_ = {};
     }
+    void seat(T t0, T y_lo, T y_hi, int k) { seat(t0, y_lo, y_hi, k, k); }
     void check_step(T dt, T force) const {
-        if (!(dt > T(0)) || !detail::is_finite(dt)) throw invalid_argument(detail::message("dt = ", dt, " must be finite and > 0"));
+        detail::require_step(dt);
         if (!detail::is_finite(force)) throw invalid_argument(detail::message("forcing F = ", force, " at t = ", time(), " is not finite"));
     }
 
     R r_;
     options options_;
-    std::shared_ptr<partition_type> part_;
-    tracker_type lo_, hi_; // seated on *part_ by init(); copies share the partition object
+    engine_type engine_;   // copies share its partition
+    tracker_type lo_, hi_; // seated on engine_'s partition
     typename tracker_type::step_cache lo_cache_, hi_cache_;
 };
 

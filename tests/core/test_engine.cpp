@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -331,4 +332,33 @@ TEST_CASE("constant forcing: the closed-form crossing times equal the general se
     }
     CHECK(closed.max_width() <= 1e-4);
     CHECK_THAT(closed.max_width(), WithinRel(general.max_width(), 1e-6));
+}
+
+TEST_CASE("times within a few ulps outside [t0, t_end] are taken as that end; farther ones are refused", "[core]") {
+    // An end time computed another way: T * 200 / 200.0 is one ulp past t_end = 0.7 * 3.
+    const double t_end = 0.7 * 3;
+    const double t_past = t_end * 200 / 200.0 == t_end ? std::nextafter(t_end, 10.0) : t_end * 200 / 200.0;
+    REQUIRE(t_past > t_end);
+    const auto sol = sectan::solve(sectan::power_law{1.0, 2.0}, [](double t) { return t * t + 1; }, 0.1, 4.0, t_end, tol(1e-3));
+    CHECK(sol.lower(t_past) == sol.lower(t_end));
+    CHECK(sol.upper(t_past) == sol.upper(t_end));
+    const double t_before = std::nextafter(std::nextafter(0.1, 0.0), 0.0); // two ulps before t0
+    CHECK(sol.lower(t_before) == sol.lower(0.1));
+    CHECK(sol.upper(t_before) == sol.upper(0.1));
+    // Arrays: the clamped times alone, the rest walked as before.
+    Eigen::ArrayXd ts(4);
+    ts << t_before, 1.0, 2.0, t_past;
+    const Eigen::ArrayXd lo = sol.lower(ts), hi = sol.upper(ts);
+    CHECK(lo(0) == sol.lower(0.1));
+    CHECK(lo(1) == sol.lower(1.0));
+    CHECK(hi(2) == sol.upper(2.0));
+    CHECK(hi(3) == sol.upper(t_end));
+    // end_slack() is the limit: 4 ulps of the larger end.
+    CHECK(sol.end_slack() == 4 * std::numeric_limits<double>::epsilon() * t_end);
+    const double far = t_end + 2 * sol.end_slack();
+    CHECK_THROWS_AS(sol.lower(far), sectan::invalid_argument);
+    CHECK_THROWS_WITH(sol.upper(0.1 - 1e-9), SECTAN_CATCH_CONTAINS("is outside the solved interval"));
+    Eigen::ArrayXd bad(2);
+    bad << 1.0, far;
+    CHECK_THROWS_AS(sol.lower(bad), sectan::invalid_argument);
 }

@@ -43,9 +43,9 @@ struct failing_model {
     using scalar_type = double;
     double operator()(double t) const { return t < 2 ? 1.0 : nan_v; }
     double response(double a, double tk, double tau) const { return tk < 2 ? sectan::detail::decay_integral(a, tau) : nan_v; }
-    sectan::detail::range<double> range_on(double t1, double t2) const {
+    sectan::range<double> range_on(double t1, double t2) const {
         const bool bad = Strict ? t2 >= 2 : t1 >= 2;
-        return bad ? sectan::detail::range<double>{nan_v, nan_v} : sectan::detail::range<double>{1.0, 1.0};
+        return bad ? sectan::range<double>{nan_v, nan_v} : sectan::range<double>{1.0, 1.0};
     }
     double next_break(double t) const { return t < 2 ? 2.0 : inf; }
     double band(double) const { return 0; }

@@ -25,3 +25,17 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
             "satisfaction of [^A-Za-z]*${concept}<|does not satisfy '${concept}'")
     endwhile()
 endif()
+
+# The layers of include/sectan (numeric -> models -> engine -> front ends -> backends -> ship ->
+# diagnosis): every include points downwards, detail/ folders stay private to their component,
+# ship/ and diagnosis/ use the public API only. cmake/sectan_layer_check.cmake says which header
+# is in which layer.
+add_test(NAME static.layers
+    COMMAND "${CMAKE_COMMAND}" "-DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/include" -P "${PROJECT_SOURCE_DIR}/cmake/sectan_layer_check.cmake")
+set_tests_properties(static.layers PROPERTIES LABELS static)
+# Its control: a tree with an upward include, another component's detail/ and a core internal
+# used from ship/ must be rejected, each by name.
+add_test(NAME static.layers_rejects
+    COMMAND "${CMAKE_COMMAND}" "-DINCLUDE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/layers_violation" -P "${PROJECT_SOURCE_DIR}/cmake/sectan_layer_check.cmake")
+set_tests_properties(static.layers_rejects PROPERTIES LABELS static
+    PASS_REGULAR_EXPRESSION "numeric/upward.hpp \\(layer 1\\) includes sectan/engine/engine.hpp.*ship/internal.hpp includes sectan/fleet/detail/pass.hpp: the internals of fleet.*ship/internal.hpp uses a core internal")

@@ -157,6 +157,27 @@ static_assert(std::is_base_of_v<sectan::error, sectan::solver_error>);
 static_assert(std::is_base_of_v<sectan::error, sectan::input_error>);
 static_assert(std::is_abstract_v<sectan::error>);
 
+
+// ---- optional members (sectan/concepts.hpp): detected where present, absent elsewhere
+static_assert(sectan::HasDomainMin<sectan::power_law<double>> && !sectan::HasDomainMin<exp_drag>);
+static_assert(sectan::HasSplitPoints<sectan::signed_power_law<double>> && !sectan::HasSplitPoints<exp_drag>);
+static_assert(sectan::HasTangentPoint<sectan::power_law<double>> && !sectan::HasTangentPoint<exp_drag>);
+static_assert(sectan::HasSecondDerivative<sectan::power_law<double>> && !sectan::HasSecondDerivative<exp_drag>);
+static_assert(sectan::HasSecondDerivativeBound<sectan::power_sum<double>> && !sectan::HasSecondDerivativeBound<exp_drag>);
+static_assert(sectan::HasValidate<sectan::power_law<double>> && !sectan::HasValidate<exp_drag>);
+static_assert(sectan::PiecewiseConstantForcing<sf::piecewise_constant<double>> && sectan::PiecewiseConstantForcing<sf::constant<double>>);
+static_assert(!sectan::PiecewiseConstantForcing<sf::polynomial<double>> && !sectan::PiecewiseConstantForcing<sf::piecewise_linear<double>>);
+static_assert(sectan::LocalizableForcing<sf::piecewise_linear<double>> && sectan::LocalizableForcing<sf::polynomial<double>>);
+static_assert(!sectan::LocalizableForcing<sf::constant<double>> && !sectan::LocalizableForcing<sf::sinusoid<double>>);
+// The enclosure type of the ForcingModel contract is public.
+static_assert(std::is_same_v<decltype(sf::constant<double>{1.0}.range_on(0.0, 1.0)), sectan::range<double>>);
+// A solution is built by solve only (private state, detail::solution_builder): no public
+// constructor, and its fields cannot be reached.
+static_assert(!std::is_constructible_v<sectan::solution<double, sf::constant<double>>, sf::constant<double>, double, double>);
+template <class S>
+concept exposes_fields = requires(S s) { s.lower_; };
+static_assert(!exposes_fields<sectan::solution<double, sf::constant<double>>>);
+
 } // namespace
 
 TEST_CASE("static: the concept checks of this file compiled", "[static]") {

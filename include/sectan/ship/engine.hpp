@@ -13,6 +13,7 @@
 
 #include <sectan/error.hpp>
 #include <sectan/forcing.hpp>
+#include <sectan/numeric/rounding.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -48,15 +49,15 @@ struct engine_orders {
     T time_constant = T(0); ///< first-order engine response tau in s; 0: the thrust follows at once
 
     void validate() const {
-        using detail::message;
+        using sectan::message;
         if (times.size() != thrust.size())
             throw invalid_argument(message("engine_orders: ", times.size(), " times but ", thrust.size(), " thrust values"));
-        if (!detail::is_finite(initial_thrust))
+        if (!numeric::is_finite(initial_thrust))
             throw invalid_argument(message("engine_orders.initial_thrust = ", initial_thrust, " must be finite"));
-        if (!(time_constant >= T(0)) || !detail::is_finite(time_constant))
+        if (!(time_constant >= T(0)) || !numeric::is_finite(time_constant))
             throw invalid_argument(message("engine_orders.time_constant = ", time_constant, " must be finite and >= 0"));
         for (std::size_t i = 0; i < times.size(); ++i) {
-            if (!detail::is_finite(times[i]) || !detail::is_finite(thrust[i]))
+            if (!numeric::is_finite(times[i]) || !numeric::is_finite(thrust[i]))
                 throw invalid_argument(message("engine_orders: order ", i, " (t = ", times[i], ", thrust = ", thrust[i], ") is not finite"));
             if (i > 0 && !(times[i] > times[i - 1]))
                 throw invalid_argument(message("engine_orders: order ", i, " at t = ", times[i], " is not after order ", i - 1,
@@ -82,22 +83,22 @@ struct relaxing_forcing {
     /// level * I0(a, tau) + excess e^{-rate (tk + tau - start)} I0(a - rate, tau).
     [[nodiscard]] T response(T a, T tk, T tau) const {
         using std::exp;
-        T r = level * detail::decay_integral(a, tau);
-        if (excess != T(0)) r += excess * exp(-rate * (tk + tau - start)) * detail::decay_integral(a - rate, tau);
+        T r = level * numeric::decay_integral(a, tau);
+        if (excess != T(0)) r += excess * exp(-rate * (tk + tau - start)) * numeric::decay_integral(a - rate, tau);
         return r;
     }
     /// Monotone in t: the values at the ends, padded for the rounding of exp.
-    [[nodiscard]] detail::range<T> range_on(T t1, T t2) const noexcept {
+    [[nodiscard]] range<T> range_on(T t1, T t2) const noexcept {
         using std::abs;
         const T v1 = (*this)(t1), v2 = (*this)(t2);
-        const T pad = T(8) * detail::unit_roundoff<T> * (abs(level) + abs(excess)) * (T(1) + rate * std::max(abs(t1 - start), abs(t2 - start)));
-        return detail::widen(detail::range<T>{std::min(v1, v2), std::max(v1, v2)}, pad);
+        const T pad = numeric::rounding::monotone_range<T> * (abs(level) + abs(excess)) * (T(1) + rate * std::max(abs(t1 - start), abs(t2 - start)));
+        return widen(range<T>{std::min(v1, v2), std::max(v1, v2)}, pad);
     }
-    [[nodiscard]] T next_break(T) const noexcept { return detail::infinity<T>; }
+    [[nodiscard]] T next_break(T) const noexcept { return numeric::infinity<T>; }
     [[nodiscard]] T band(T) const noexcept { return T(0); }
     void validate() const {
-        if (!detail::is_finite(level) || !detail::is_finite(excess) || !detail::is_finite(start) || !(rate >= T(0)) || !detail::is_finite(rate))
-            throw invalid_argument(detail::message("ship::relaxing_forcing{level = ", level, ", excess = ", excess, ", start = ", start,
+        if (!numeric::is_finite(level) || !numeric::is_finite(excess) || !numeric::is_finite(start) || !(rate >= T(0)) || !numeric::is_finite(rate))
+            throw invalid_argument(message("ship::relaxing_forcing{level = ", level, ", excess = ", excess, ", start = ", start,
                                                    ", rate = ", rate, "} must be finite with rate >= 0"));
     }
 };
@@ -111,11 +112,11 @@ public:
 
     engine_forcing(const engine_orders<T>& orders, T scale) {
         orders.validate();
-        if (!detail::is_finite(scale)) throw invalid_argument(detail::message("engine_forcing: scale = ", scale, " must be finite"));
+        if (!numeric::is_finite(scale)) throw invalid_argument(message("engine_forcing: scale = ", scale, " must be finite"));
         const T tau = orders.time_constant;
         const T rate = tau > T(0) ? T(1) / tau : T(0);
         // Piece 0 holds the initial thrust from -inf; piece i + 1 starts at order i.
-        starts_.push_back(-detail::infinity<T>);
+        starts_.push_back(-numeric::infinity<T>);
         pieces_.push_back({scale * orders.initial_thrust, T(0), T(0), rate});
         for (std::size_t i = 0; i < orders.times.size(); ++i) {
             const T t = orders.times[i];
@@ -128,10 +129,10 @@ public:
 
     [[nodiscard]] T operator()(T t) const noexcept { return pieces_[index(t)](t); }
     [[nodiscard]] T response(T a, T tk, T tau) const { return pieces_[index(tk)].response(a, tk, tau); }
-    [[nodiscard]] detail::range<T> range_on(T t1, T t2) const noexcept { return pieces_[index(t1)].range_on(t1, t2); }
+    [[nodiscard]] range<T> range_on(T t1, T t2) const noexcept { return pieces_[index(t1)].range_on(t1, t2); }
     [[nodiscard]] T next_break(T t) const noexcept {
         auto it = std::upper_bound(starts_.begin() + 1, starts_.end(), t);
-        return it == starts_.end() ? detail::infinity<T> : *it;
+        return it == starts_.end() ? numeric::infinity<T> : *it;
     }
     [[nodiscard]] T band(T) const noexcept { return T(0); }
     void validate() const {

@@ -39,7 +39,7 @@ inline bool parse(const std::string& field, double& out) {
 /// and resistances by resistance_scale (e.g. 1e3 for kN) to give m/s and N.
 template <class T = double>
 [[nodiscard]] resistance_table<T> read_resistance_csv(const std::string& path, T speed_scale = T(1), T resistance_scale = T(1)) {
-    using sectan::detail::message;
+    using sectan::message;
     std::ifstream in(path);
     if (!in) throw input_error(message(path, ": cannot open the resistance table"));
     std::vector<T> speeds, values;

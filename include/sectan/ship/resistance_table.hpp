@@ -95,13 +95,13 @@ public:
 
     /// Throws sectan::invalid_argument naming the first bad row.
     void validate() const {
-        using detail::message;
+        using sectan::message;
         if (speeds_.size() != values_.size())
             throw invalid_argument(message(name_, ": ", speeds_.size(), " speeds but ", values_.size(), " resistances"));
         if (speeds_.size() < 2) throw invalid_argument(message(name_, ": needs at least two rows (speed 0 and one more), has ", speeds_.size()));
         for (std::size_t i = 0; i < speeds_.size(); ++i) {
             const T u = speeds_[i], r = values_[i];
-            if (!detail::is_finite(u) || !detail::is_finite(r))
+            if (!numeric::is_finite(u) || !numeric::is_finite(r))
                 throw invalid_argument(message(name_, ": row ", i, " (speed ", u, ", resistance ", r, ") is not finite"));
             if (r < T(0)) throw invalid_argument(message(name_, ": row ", i, ": resistance ", r, " at speed ", u, " is negative"));
             if (i == 0 && u != T(0))
@@ -118,8 +118,8 @@ public:
 
     /// The same interpolant times k > 0 (e.g. 1/m for the equation divided by the mass).
     [[nodiscard]] resistance_table scaled(T k) const {
-        if (!(k > T(0)) || !detail::is_finite(k))
-            throw invalid_argument(detail::message(name_, ": scale factor ", k, " must be finite and > 0"));
+        if (!(k > T(0)) || !numeric::is_finite(k))
+            throw invalid_argument(message(name_, ": scale factor ", k, " must be finite and > 0"));
         resistance_table out = *this;
         for (auto& v : out.values_) v *= k;
         for (auto& p : out.pieces_) {
@@ -175,13 +175,13 @@ private:
         }
         // Beyond the last sample: continue a convex or straight last piece, else its tangent.
         piece last = pieces_.back();
-        last.end = detail::infinity<T>;
+        last.end = numeric::infinity<T>;
         if (last.coeff < T(0)) {
             const T x = speeds_.back() - last.start;
-            last = {speeds_.back(), detail::infinity<T>, values_.back(), last.slope + T(2) * last.coeff * x, T(0), 0};
+            last = {speeds_.back(), numeric::infinity<T>, values_.back(), last.slope + T(2) * last.coeff * x, T(0), 0};
             pieces_.push_back(last);
         } else {
-            pieces_.back().end = detail::infinity<T>;
+            pieces_.back().end = numeric::infinity<T>;
         }
         // Split points: where the sign of the bending flips (straight pieces fit either side).
         int prev = 0;

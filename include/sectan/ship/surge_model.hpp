@@ -56,12 +56,12 @@ public:
     }
 
     void validate() const {
-        using detail::message;
-        if (!(mass_ > T(0)) || !detail::is_finite(mass_))
+        using sectan::message;
+        if (!(mass_ > T(0)) || !numeric::is_finite(mass_))
             throw invalid_argument(message("surge_model: mass = ", mass_, " kg must be finite and > 0"));
         if (!(thrust_deduction_ >= T(0) && thrust_deduction_ < T(1)))
             throw invalid_argument(message("surge_model: thrust_deduction = ", thrust_deduction_, " must be in [0, 1)"));
-        detail::validate_resistance(resistance_);
+        sectan::validate_model(resistance_);
     }
 
     [[nodiscard]] T mass() const noexcept { return mass_; }
@@ -88,8 +88,8 @@ public:
     /// The speed where the resistance balances (1 - t_d) * thrust (bisection on R).
     [[nodiscard]] T steady_speed(T thrust) const {
         const T f = (T(1) - thrust_deduction_) * thrust;
-        if (!(f >= T(0)) || !detail::is_finite(f))
-            throw invalid_argument(detail::message("surge_model::steady_speed: thrust = ", thrust, " N must be finite and >= 0"));
+        if (!(f >= T(0)) || !numeric::is_finite(f))
+            throw invalid_argument(message("surge_model::steady_speed: thrust = ", thrust, " N must be finite and >= 0"));
         if (T(resistance_.value(T(0))) >= f) return T(0);
         T lo = T(0), hi = T(1);
         for (int i = 0; i < 200 && T(resistance_.value(hi)) < f; ++i) {
@@ -97,7 +97,7 @@ public:
             hi *= T(2);
         }
         if (!(T(resistance_.value(hi)) >= f))
-            throw domain_error(detail::message("surge_model::steady_speed: the resistance never reaches ", f, " N"));
+            throw domain_error(message("surge_model::steady_speed: the resistance never reaches ", f, " N"));
         for (int i = 0; i < 300; ++i) {
             const T m = lo + (hi - lo) / T(2);
             if (m == lo || m == hi) break;

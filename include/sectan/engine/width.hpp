@@ -10,7 +10,7 @@
 // loose are bisected.
 #pragma once
 
-#include <sectan/detail/tracker.hpp>
+#include <sectan/engine/tracker.hpp>
 
 #include <cmath>
 #include <vector>
@@ -90,7 +90,7 @@ private:
         const T z = wa * ea + kmax * ia;
         T b = std::max({wa, wb, z});
         // Rounding of this bound itself, relative to the values whose difference it is.
-        b += T(64) * unit_roundoff<T> * (abs(wa) + abs(z) + abs(la) + abs(lb) + abs(la + wa) + abs(lb + wb));
+        b += rounding::width<T> * (abs(wa) + abs(z) + abs(la) + abs(lb) + abs(la + wa) + abs(lb + wb));
         if (b <= enough || depth <= 0 || b <= std::max(wa, wb) * T(1.001)) return b;
         const T m = ta + dt / T(2);
         if (!(m > ta && m < tb)) return b;

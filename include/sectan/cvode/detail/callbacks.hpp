@@ -6,7 +6,7 @@
 // has returned.
 #pragma once
 
-#include <sectan/detail/cvode_handles.hpp>
+#include <sectan/cvode/detail/handles.hpp>
 #include <sectan/error.hpp>
 
 #include <algorithm>

@@ -6,7 +6,7 @@
 // (inflections, 0 for signed_power_law) and the lower end of its domain are always edges.
 #pragma once
 
-#include <sectan/detail/cell.hpp>
+#include <sectan/engine/cell.hpp>
 
 #include <cmath>
 #include <deque>
@@ -110,7 +110,6 @@ private:
     [[nodiscard]] bool adaptive() const noexcept { return edges_.empty(); }
 
     void init() {
-        validate_resistance(r_);
         domain_min_ = domain_min_of<R, T>(r_);
         splits_ = split_points_of<R, T>(r_);
         std::sort(splits_.begin(), splits_.end());

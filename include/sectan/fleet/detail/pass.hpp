@@ -10,7 +10,7 @@
 // bit.
 #pragma once
 
-#include <sectan/detail/numeric.hpp>
+#include <sectan/numeric/kernels.hpp>
 
 #include <algorithm>
 #include <bit>

@@ -1,21 +1,17 @@
-// sectan::detail: advancing one bound (lower or upper) through the partition.
-//
-// Why no crossing is ever missed. On a segment the bound solves y' = g(t) - a*y with g = F - b
-// (plus the forcing's band). On a time slab [t1, t2] the forcing's range enclosure gives
-// g in [gmin, gmax]; by the comparison theorem y lies between the solutions of y' = gmin - a*y and
-// y' = gmax - a*y from y(t1), and those are monotone (autonomous scalar ODEs), so the hull of
-// y(t1) and their values at t2 encloses y on the whole slab. A slab is discarded only when this
-// enclosure provably misses both switching levels; otherwise it is bisected (left half first, so
-// the FIRST crossing is found) until y' has a certified sign there (then at most one root, found by
-// a bracketing solver) or the enclosure is narrower than a quarter of the cell padding (then the
-// crossing is declared at the slab's start: a grazing touch, an asymptotic approach or fast
-// oscillation all end this way, and switching early is safe because near an edge the lines of both
-// neighbouring cells are valid). Rounding is absorbed by the padding and by outward rounding of
-// every value that starts a new segment.
+// sectan::detail: advancing one bound (lower or upper) through the partition: moving on the
+// closed form of its cell's line until the crossing search (crossing.hpp) finds it at a
+// switching level, then into the neighbouring cell, or holding on an edge (sliding mode) or at
+// the end of the domain while the forcing keeps it there.
 #pragma once
 
-#include <sectan/detail/partition.hpp>
+#include <sectan/concepts.hpp>
+#include <sectan/engine/bisection.hpp>
+#include <sectan/engine/checks.hpp>
+#include <sectan/engine/closed_form.hpp>
+#include <sectan/engine/crossing.hpp>
+#include <sectan/engine/partition.hpp>
 #include <sectan/forcing.hpp>
+#include <sectan/numeric/rounding.hpp>
 #include <sectan/segment.hpp>
 
 #include <array>
@@ -25,37 +21,11 @@
 
 namespace sectan::detail {
 
-/// Forcings that are constant on each piece (engine orders) expose piece_value(t): their closed
-/// form needs one exponential instead of three.
-template <class F, class T>
-concept piecewise_constant_forcing = requires(const F& f, T t) {
-    { f.piece_value(t) } -> std::convertible_to<T>;
+/// Which line drives a bound, besides its value and the time (what a fleet keeps per ship-bound).
+struct line_state {
+    int cell = 0, hold_lo = 0, hold_hi = 0;
+    bool holding = false, domain_hold = false;
 };
-
-/// y(t) for y' = f(t) + shift - a*y, y(tk) = yk, in local time. Written with multiply_add, so a
-/// compiler that contracts a * b + c cannot evaluate it differently in different places (a
-/// solution's scalar and array evaluations must agree bit for bit).
-template <class T, class F>
-[[nodiscard]] inline T closed_form(const F& f, T tk, T yk, T a, T shift, T t) {
-    const T tau = t - tk;
-    if constexpr (piecewise_constant_forcing<F, T>) {
-        const auto [e, i0] = decay_and_integral(a, tau);
-        return multiply_add(yk, e, (T(f.piece_value(tk)) + shift) * i0);
-    } else {
-        const auto [e, i0] = decay_and_integral(a, tau);
-        return multiply_add(shift, i0, multiply_add(yk, e, T(f.response(a, tk, tau))));
-    }
-}
-
-/// Value of a recorded segment at t (outward: lower bounds round down, upper bounds up).
-template <class T, class F>
-[[nodiscard]] inline T segment_value(const segment<T>& s, const F& f, bound side, T t) {
-    if (s.kind == motion::holding) return s.y_start;
-    if (t == s.t_end) return s.y_end; // the same arithmetic, already done
-    const T sg = side == bound::lower ? T(-1) : T(1);
-    if (t == s.t_start) return s.y_start + sg * s.rounding; // exp(0) = 1, I0(0) = 0: exact
-    return closed_form(f, s.t_start, s.y_start, s.slope, sg * T(f.band(s.t_start)) - s.intercept, t) + sg * s.rounding;
-}
 
 template <class T, class R>
 class tracker {
@@ -77,12 +47,10 @@ public:
     void rebind(partition<T, R>& part) noexcept { part_ = &part; }
 
     /// Everything that determines the bound's future (for checkpoint/restore).
-    struct state {
+    struct state : line_state {
         T t, y;
-        int cell, hold_lo, hold_hi;
-        bool holding, domain_hold;
     };
-    [[nodiscard]] state save() const noexcept { return {t_, y_, cell_, hold_lo_, hold_hi_, holding_, domain_hold_}; }
+    [[nodiscard]] state save() const noexcept { return {{cell_, hold_lo_, hold_hi_, holding_, domain_hold_}, t_, y_}; }
     void load(const state& s) noexcept {
         t_ = s.t;
         y_ = s.y;
@@ -93,7 +61,7 @@ public:
         domain_hold_ = s.domain_hold;
     }
     /// Re-seats the bound at (t, y) in cell k, moving (after a change of resistance).
-    void reseat(T t, T y, int k) noexcept { load({t, y, k, 0, 0, false, false}); }
+    void reseat(T t, T y, int k) noexcept { load({{k, 0, 0, false, false}, t, y}); }
 
     /// What a constant-forcing step of length dt needs once the active line is known
     /// (constant_step: decay, its integral, the outward constant term, the levels). Reused while
@@ -151,16 +119,6 @@ public:
 private:
     [[nodiscard]] T sgn() const noexcept { return side_ == bound::lower ? T(-1) : T(1); }
 
-    struct slab {
-        T t1, y1, t2;
-    };
-    struct hit {
-        bool found;
-        T t;
-        T y;
-        int dir; // +1 reached the level above, -1 the level below
-    };
-
     template <class F>
     void run_moving(const F& f, T t_w) {
         const cell<T>& c = part_->at(cell_);
@@ -176,11 +134,11 @@ private:
             enter_domain_hold(f, t_s);
             return;
         }
-        auto raw = [&](T t) { return closed_form(f, t_s, y_s, a, shift, t); };
-        const hit h = first_crossing(f, raw, a, shift, t_s, y_s, t_w, up, dn, eta);
+        const crossing_search<T, F> search(f, {a, shift, t_s, y_s, t_w, up, dn, eta, side_});
+        const crossing<T> h = search.first();
         const T t_e = h.found ? h.t : t_w;
         T y_end, rounding;
-        if constexpr (piecewise_constant_forcing<F, T>) {
+        if constexpr (PiecewiseConstantForcing<F, T>) {
             // The allowance of a constant step depends on the cell and the step length only, so
             // the end value is the one try_constant_step computes from its cached factors.
             using std::abs;
@@ -190,7 +148,7 @@ private:
             y_end = h.found ? h.y + sgn() * rounding : constant_step_end(y_s, e, force, i0, constant_step_term(shift, i0, sgn(), rounding));
         } else {
             rounding = rounding_of(f, a, shift, t_s, y_s, t_e);
-            y_end = (h.found ? h.y : raw(t_w)) + sgn() * rounding;
+            y_end = (h.found ? h.y : search.value(t_w)) + sgn() * rounding;
         }
         if (!is_finite(y_end) || detail::abs_of(y_end) > T(1e250))
             throw blow_up_error(message("the ", side_ == bound::lower ? "lower" : "upper", " bound reached y = ", y_end, " at t = ", t_e,
@@ -214,135 +172,7 @@ private:
         using std::abs;
         const range<T> g = f.range_on(t_s, t_e);
         const auto [e, i0] = decay_and_integral(a, t_e - t_s);
-        return rounding_allowance(y_s, e, std::max(abs(g.lo + shift), abs(g.hi + shift)), shift, i0);
-    }
-
-    template <class F, class Raw>
-    [[nodiscard]] hit first_crossing(const F& f, Raw&& raw, T a, T shift, T t_s, T y_s, T t_w, T up, T dn, T eta) const {
-        using std::abs;
-        if constexpr (piecewise_constant_forcing<F, T>) {
-            if (const auto h = constant_crossing(f, raw, a, shift, t_s, y_s, t_w, up, dn, eta)) return *h;
-        }
-        std::array<slab, 256> stack;
-        int top = 0;
-        // Predict the crossing (Newton on the closed form) and search [t_s, just past the
-        // prediction] first: that slab is usually short and monotone, so the search rarely
-        // bisects. The rest of the window follows, so the FIRST crossing is still the one found.
-        const prediction pred = predict_crossing(f, raw, a, shift, t_s, y_s, t_w, up, dn, eta);
-        const T t_pred = pred.t_past;
-        if (t_pred < t_w) stack[top++] = {t_pred, raw(t_pred), t_w};
-        stack[top++] = {t_s, y_s, t_pred};
-        while (top > 0) {
-            const slab s = stack[--top];
-            const T y2 = raw(s.t2);
-            const T dt = s.t2 - s.t1;
-            const auto [e, i0] = decay_and_integral(a, dt);
-            const range<T> g = f.range_on(s.t1, s.t2) + shift;
-            check_range(g, s.t1, s.t2);
-            const T lo_end = s.y1 * e + g.lo * i0, hi_end = s.y1 * e + g.hi * i0;
-            const T pad = T(32) * unit_roundoff<T> * (abs(s.y1) + std::max(abs(g.lo), abs(g.hi)) * i0);
-            const range<T> enc = widen(range<T>{std::min({s.y1, lo_end, y2}), std::max({s.y1, hi_end, y2})}, pad);
-            if (enc.hi < up && enc.lo > dn) continue;
-            const range<T> slope = g + (-a) * enc;
-            // Monotone slab that ends past a level: its only crossing is the one Newton already
-            // converged to when the slab is the predicted one, else a bracketed root.
-            if (slope.lo > T(0)) {
-                if (!(y2 >= up)) continue;
-                if (pred.dir > 0 && s.t1 == t_s && s.t2 == t_pred && pred.t_root > s.t1 && pred.t_root < s.t2) return {true, pred.t_root, pred.y_root, +1};
-                return root(f, raw, s, y2, up, eta, +1, a, shift);
-            }
-            if (slope.hi < T(0)) {
-                if (!(y2 <= dn)) continue;
-                if (pred.dir < 0 && s.t1 == t_s && s.t2 == t_pred && pred.t_root > s.t1 && pred.t_root < s.t2) return {true, pred.t_root, pred.y_root, -1};
-                return root(f, raw, s, y2, dn, eta, -1, a, shift);
-            }
-            const T t_min = T(8) * unit_roundoff<T> * std::max(abs(s.t1), abs(s.t2)) + std::numeric_limits<T>::min();
-            if (enc.width() <= eta / T(4) || dt <= t_min || top + 2 > static_cast<int>(stack.size())) {
-                const int dir = enc.hi >= up ? +1 : -1;
-                return {true, s.t1, s.y1, dir};
-            }
-            const T m = s.t1 + dt / T(2);
-            const T ym = raw(m);
-            stack[top++] = {m, ym, s.t2};
-            stack[top++] = {s.t1, s.y1, m};
-        }
-        return {false, t_w, T(0), 0};
-    }
-
-    /// Newton on y(t) = level (the level y' points to): t_past a little beyond its landing point
-    /// (t_w when there is no clear prediction), and the landing point itself when Newton met the
-    /// level to within eta/8 there (dir = 0 otherwise).
-    struct prediction {
-        T t_past, t_root, y_root;
-        int dir;
-    };
-    template <class F, class Raw>
-    [[nodiscard]] prediction predict_crossing(const F& f, Raw&& raw, T a, T shift, T t_s, T y_s, T t_w, T up, T dn, T eta) const {
-        const prediction none{t_w, t_w, T(0), 0};
-        T v = T(f(t_s)) + shift - a * y_s;
-        if (!(v != T(0)) || !is_finite(v)) return none;
-        const int dir = v > T(0) ? +1 : -1;
-        const T level = dir > 0 ? up : dn;
-        T t = t_s + (level - y_s) / v;
-        T y = T(0);
-        bool met = false;
-        for (int it = 0; it < 8; ++it) {
-            if (!(t > t_s) || !(t < t_w)) return none;
-            y = raw(t);
-            if (abs_of(y - level) <= eta / T(8)) {
-                met = true;
-                break;
-            }
-            v = T(f(t)) + shift - a * y;
-            if (!(v != T(0))) break;
-            t -= (y - level) / v;
-        }
-        if (!(t > t_s) || !(t < t_w)) return none;
-        const T past = t_s + (t - t_s) * T(1.02);
-        return {past < t_w ? past : t_w, t, y, met ? dir : 0};
-    }
-
-    /// Constant forcing: y moves monotonically from y_s towards y_eq = g/a (a > 0), so it meets
-    /// the level on that side at most once, at a time known in closed form. nullopt hands the
-    /// decision to the general search (a <= 0, y_s not strictly between the levels, or rounding
-    /// puts the closed form's value at that time off the level).
-    template <class F, class Raw>
-    [[nodiscard]] std::optional<hit> constant_crossing(const F& f, Raw&& raw, T a, T shift, T t_s, T y_s, T t_w, T up, T dn, T eta) const {
-        using std::log1p;
-        if (!(a > T(0)) || !(y_s < up && y_s > dn)) return std::nullopt;
-        const T y_eq = (T(f.piece_value(t_s)) + shift) / a;
-        if (!is_finite(y_eq)) return std::nullopt;
-        const bool rising = y_eq > y_s;
-        if (rising ? !(y_eq > up) : !(y_eq < dn)) return hit{false, t_w, T(0), 0}; // settles inside
-        const T level = rising ? up : dn;
-        const T t = t_s + log1p((y_s - level) / (level - y_eq)) / a;
-        if (!is_finite(t) || !(t > t_s)) return std::nullopt;
-        if (!(t < t_w)) return hit{false, t_w, T(0), 0};
-        const T y = raw(t);
-        if (!(abs_of(y - level) <= eta / T(8))) return std::nullopt;
-        return hit{true, t, y, rising ? +1 : -1};
-    }
-
-    template <class F, class Raw>
-    [[nodiscard]] hit root(const F& f, Raw&& raw, const slab& s, T y2, T level, T eta, int dir, T a, T shift) const {
-        using std::abs;
-        T t_last = s.t1, y_last = s.y1; // Newton asks h'(t) right after h(t): one closed form each
-        auto h = [&](T t) {
-            t_last = t;
-            y_last = raw(t);
-            return y_last - level;
-        };
-        auto dh = [&](T t) { return T(f(t)) + shift - a * (t == t_last ? y_last : raw(t)); }; // y' from the ODE itself
-        const T t = newton_root(h, dh, s.t1, s.y1 - level, s.t2, y2 - level, eta / T(8));
-        const T y = raw(t);
-        if (!(abs(y - level) <= eta / T(4)) && a < T(0))
-            throw blow_up_error(message("the ", side_ == bound::lower ? "lower" : "upper", " bound grows without limit: it reached y = ",
-                                        y, " at t = ", t, " on a decreasing resistance (finite-time blow-up)"));
-        if (!(abs(y - level) <= eta / T(4)))
-            throw solver_error(message("cannot locate the time the ", side_ == bound::lower ? "lower" : "upper", " bound crosses y = ",
-                                       level, " near t = ", t, " finely enough (it moves more than the cell padding ", eta,
-                                       " within one rounding unit of t): use a wider scalar type or rescale time"));
-        return {true, t, y, dir};
+        return rounding::closed_form_allowance(y_s, e, std::max(abs(g.lo + shift), abs(g.hi + shift)), shift, i0);
     }
 
     /// After a crossing into cell k_new in direction dir: move on, or hold on the edge when the
@@ -353,7 +183,7 @@ private:
         const cell<T>& cn = part_->at(k_new);
         const cell<T>& co = part_->at(k_old);
         const T fb = T(f(t_)) + sgn() * T(f.band(t_));
-        check_forcing(fb);
+        check_forcing_value(fb, t_);
         const T v_new = fb - cn.line(side_, y_);
         const T v_old = fb - co.line(side_, y_);
         const T edge = dir > 0 ? co.hi : co.lo;
@@ -378,7 +208,7 @@ private:
         const T dmin = c.lo;
         const T band = T(f.band(t));
         const T fb = T(f(t)) + sgn() * band;
-        check_forcing(fb);
+        check_forcing_value(fb, t_);
         const T r0 = T(part_->resistance().value(dmin));
         // Below R(dmin) by more than the forcing's own uncertainty band: the solution leaves.
         if (fb + T(2) * band < r0) throw_domain(t, fb, r0, dmin);
@@ -398,14 +228,6 @@ private:
                                    " is below R(", dmin, ") = ", r0, " there (a ship going astern needs signed_power_law)"));
     }
 
-    void check_range(const range<T>& g, T t1, T t2) const {
-        if (!(g.lo == g.lo) || !(g.hi == g.hi))
-            throw forcing_error(message("the forcing's enclosure is not a number at t = ", t1, " (range_on(", t1, ", ", t2, ") returned NaN)"));
-    }
-    void check_forcing(T fb) const {
-        if (!is_finite(fb)) throw forcing_error(message("the forcing is ", fb, " at t = ", t_));
-    }
-
     /// Held at y_: leaves when F exceeds the upper cell's line at y_ (moves up) or drops below the
     /// lower cell's line (moves down); while held both lines certify y' = 0 as a valid bound.
     template <class F>
@@ -416,22 +238,21 @@ private:
         const T r0 = domain_hold_ ? T(part_->resistance().value(ch.lo)) : T(0);
         const T lo_line = domain_hold_ ? r0 - T(2) * detail::abs_of(band) : part_->at(hold_lo_).line(side_, y_);
         const T hi_line = ch.line(side_, y_);
-        std::array<std::pair<T, T>, 256> stack;
-        int top = 0;
-        stack[top++] = {t_, t_w};
+        bisection_stack<std::pair<T, T>> stack;
+        stack.push({t_, t_w});
         T t_exit = t_w;
         int dir = 0;
-        while (top > 0) {
-            const auto [t1, t2] = stack[--top];
+        while (!stack.empty()) {
+            const auto [t1, t2] = stack.pop();
             const range<T> g = f.range_on(t1, t2) + band;
-            check_range(g, t1, t2);
+            check_enclosure(g, t1, t2);
             if (g.lo >= lo_line && g.hi <= hi_line) continue;
-            const T t_min = T(64) * unit_roundoff<T> * std::max({abs(t1), abs(t2), T(1)});
-            if (t2 - t1 <= t_min || top + 2 > static_cast<int>(stack.size())) {
+            const T t_min = rounding::hold_time<T> * std::max({abs(t1), abs(t2), T(1)});
+            if (t2 - t1 <= t_min || !stack.can_split()) {
                 const T f1 = T(f(t1)) + band, f2 = T(f(t2)) + band;
                 // Only the enclosure's rounding pad reaches outside: the forcing's values at
                 // both ends are inside the band, so the hold goes on.
-                if (f1 >= lo_line && f1 <= hi_line && f2 >= lo_line && f2 <= hi_line && top + 2 <= static_cast<int>(stack.size()))
+                if (f1 >= lo_line && f1 <= hi_line && f2 >= lo_line && f2 <= hi_line && stack.can_split())
                     continue;
                 dir = f2 > hi_line ? +1 : (f2 < lo_line ? -1 : (g.hi > hi_line ? +1 : -1));
                 // Leave at the slab's start when holding longer could break the bound (the
@@ -442,8 +263,8 @@ private:
                 break;
             }
             const T m = t1 + (t2 - t1) / T(2);
-            stack[top++] = {m, t2};
-            stack[top++] = {t1, m};
+            stack.push({m, t2});
+            stack.push({t1, m});
         }
         push_segment({t_, t_exit, y_, y_, T(0), T(0), ch.lo, ch.hi, T(0), motion::holding, hold_hi_});
         const T t_prev = t_;

@@ -7,6 +7,8 @@
 #pragma once
 
 #include <sectan/lines.hpp>
+#include <sectan/numeric/kernels.hpp>
+#include <sectan/numeric/rounding.hpp>
 
 #include <algorithm>
 #include <array>
@@ -58,9 +60,9 @@ template <class T>
     using std::abs;
     const T y_min = std::min(c.padded_lo(), y_s), y_max = std::max(c.padded_hi(), y_s);
     const T m = std::max(abs(y_min), abs(y_max)), w = y_max - y_min;
-    const T allowance = constant_step_allowance(m, w, e, i0, abs_shift);
-    if (abs_force_i0 > T(2) * constant_step_force_term(m, w, e, i0, abs_shift))
-        return allowance + T(32) * unit_roundoff<T> * abs_force_i0;
+    const T allowance = rounding::constant_step_allowance(m, w, e, i0, abs_shift);
+    if (abs_force_i0 > T(2) * rounding::constant_step_force_term(m, w, e, i0, abs_shift))
+        return allowance + rounding::closed_form<T> * abs_force_i0;
     return allowance;
 }
 template <class T>
@@ -75,13 +77,6 @@ template <class T>
     return {e, i0, k(bound::lower, T(-1)), k(bound::upper, T(1)), c.level_up(), c.level_down(), lo, c.padded_hi()};
 }
 
-/// Relative padding of a cell: far above the rounding of the closed forms, far below any
-/// tolerance a user would ask for.
-template <class T>
-[[nodiscard]] constexpr T relative_pad() noexcept {
-    return std::max(T(1.0 / 68719476736.0), T(4096) * unit_roundoff<T>); // max(2^-36, 4096 u)
-}
-
 /// `scale`: the problem's own size in y (e.g. |y0|), a floor for the padding, so cells that
 /// are tiny near 0 (steep R with l < 1) still get a padding the crossing search can resolve.
 template <class T, class R>
@@ -91,7 +86,7 @@ template <class T, class R>
     c.lo = lo;
     c.hi = hi;
     const T scale = std::max({abs(lo), abs(hi), hi - lo, scale_floor});
-    const T pad = relative_pad<T>() * scale;
+    const T pad = rounding::cell_pad<T>() * scale;
     c.pad_lo = lo - pad < domain_min ? T(0) : pad;
     c.pad_hi = pad;
     const T rlo = T(r.value(lo)), rhi = T(r.value(hi));
@@ -106,7 +101,7 @@ template <class T, class R>
     for (std::size_t i = 0; i < 4; ++i) gs[i] = g(ys[i]);
     const T gmax = *std::max_element(gs.begin(), gs.end());
     const T gmin = *std::min_element(gs.begin(), gs.end());
-    const T margin = T(64) * unit_roundoff<T> * (abs(rlo) + abs(rhi) + abs(a) * (abs(lo) + abs(hi) + T(2) * pad));
+    const T margin = rounding::line<T> * (abs(rlo) + abs(rhi) + abs(a) * (abs(lo) + abs(hi) + T(2) * pad));
     c.kind = r.curvature_on(lo, hi);
     // Minimum (convex) or maximum (concave) of g at the tangent point, bounded safely: for convex
     // g, g(y) >= g(Y) + g'(Y) (y - Y) for every y, whatever the error in Y.

@@ -1,0 +1,191 @@
+// sectan::detail: the first time a moving bound reaches a switching level.
+//
+// Why no crossing is ever missed. On a segment the bound solves y' = g(t) - a*y with g = F - b
+// (plus the forcing's band). On a time slab [t1, t2] the forcing's range enclosure gives
+// g in [gmin, gmax]; by the comparison theorem y lies between the solutions of y' = gmin - a*y and
+// y' = gmax - a*y from y(t1), and those are monotone (autonomous scalar ODEs), so the hull of
+// y(t1) and their values at t2 encloses y on the whole slab. A slab is discarded only when this
+// enclosure provably misses both switching levels; otherwise it is bisected (left half first, so
+// the FIRST crossing is found) until y' has a certified sign there (then at most one root, found by
+// a bracketing solver) or the enclosure is narrower than a quarter of the cell padding (then the
+// crossing is declared at the slab's start: a grazing touch, an asymptotic approach or fast
+// oscillation all end this way, and switching early is safe because near an edge the lines of both
+// neighbouring cells are valid). Rounding is absorbed by the padding and by outward rounding of
+// every value that starts a new segment.
+#pragma once
+
+#include <sectan/engine/bisection.hpp>
+#include <sectan/engine/checks.hpp>
+#include <sectan/engine/closed_form.hpp>
+#include <sectan/lines.hpp>
+#include <sectan/numeric/kernels.hpp>
+#include <sectan/numeric/roots.hpp>
+#include <sectan/numeric/rounding.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+namespace sectan::detail {
+
+/// One moving segment: the bound solves y' = f(t) + shift - a y from (t_s, y_s) until t_w at
+/// most, and switches at `up` or `dn`; eta is the cell's padding.
+template <class T>
+struct crossing_window {
+    T a, shift, t_s, y_s, t_w, up, dn, eta;
+    bound side;
+};
+
+/// What the search found: found == false means the bound stays between the levels until t_w.
+template <class T>
+struct crossing {
+    bool found;
+    T t;
+    T y;
+    int dir; // +1 reached the level above, -1 the level below
+};
+
+template <class T, class F>
+class crossing_search {
+public:
+    crossing_search(const F& f, const crossing_window<T>& w) : f_(f), w_(w) {}
+
+    /// The closed form of the segment at t.
+    [[nodiscard]] T value(T t) const { return closed_form(f_, w_.t_s, w_.y_s, w_.a, w_.shift, t); }
+
+    [[nodiscard]] crossing<T> first() const {
+        using std::abs;
+        if constexpr (PiecewiseConstantForcing<F, T>) {
+            if (const auto h = constant()) return *h;
+        }
+        bisection_stack<slab> stack;
+        // Predict the crossing (Newton on the closed form) and search [t_s, just past the
+        // prediction] first: that slab is usually short and monotone, so the search rarely
+        // bisects. The rest of the window follows, so the FIRST crossing is still the one found.
+        const prediction pred = predict();
+        const T t_pred = pred.t_past;
+        if (t_pred < w_.t_w) stack.push({t_pred, value(t_pred), w_.t_w});
+        stack.push({w_.t_s, w_.y_s, t_pred});
+        while (!stack.empty()) {
+            const slab s = stack.pop();
+            const T y2 = value(s.t2);
+            const T dt = s.t2 - s.t1;
+            const auto [e, i0] = decay_and_integral(w_.a, dt);
+            const range<T> g = f_.range_on(s.t1, s.t2) + w_.shift;
+            check_enclosure(g, s.t1, s.t2);
+            const T lo_end = s.y1 * e + g.lo * i0, hi_end = s.y1 * e + g.hi * i0;
+            const T pad = rounding::slab<T> * (abs(s.y1) + std::max(abs(g.lo), abs(g.hi)) * i0);
+            const range<T> enc = widen(range<T>{std::min({s.y1, lo_end, y2}), std::max({s.y1, hi_end, y2})}, pad);
+            if (enc.hi < w_.up && enc.lo > w_.dn) continue;
+            const range<T> slope = g + (-w_.a) * enc;
+            // Monotone slab that ends past a level: its only crossing is the one Newton already
+            // converged to when the slab is the predicted one, else a bracketed root.
+            const bool predicted = s.t1 == w_.t_s && s.t2 == t_pred && pred.t_root > s.t1 && pred.t_root < s.t2;
+            if (slope.lo > T(0)) {
+                if (!(y2 >= w_.up)) continue;
+                if (pred.dir > 0 && predicted) return {true, pred.t_root, pred.y_root, +1};
+                return root(s, y2, w_.up, +1);
+            }
+            if (slope.hi < T(0)) {
+                if (!(y2 <= w_.dn)) continue;
+                if (pred.dir < 0 && predicted) return {true, pred.t_root, pred.y_root, -1};
+                return root(s, y2, w_.dn, -1);
+            }
+            const T t_min = rounding::crossing_time<T> * std::max(abs(s.t1), abs(s.t2)) + std::numeric_limits<T>::min();
+            if (enc.width() <= w_.eta / T(4) || dt <= t_min || !stack.can_split()) {
+                const int dir = enc.hi >= w_.up ? +1 : -1;
+                return {true, s.t1, s.y1, dir};
+            }
+            const T m = s.t1 + dt / T(2);
+            const T ym = value(m);
+            stack.push({m, ym, s.t2});
+            stack.push({s.t1, s.y1, m});
+        }
+        return {false, w_.t_w, T(0), 0};
+    }
+
+private:
+    struct slab {
+        T t1, y1, t2;
+    };
+    /// Newton on y(t) = level (the level y' points to): t_past a little beyond its landing point
+    /// (t_w when there is no clear prediction), and the landing point itself when Newton met the
+    /// level to within eta/8 there (dir = 0 otherwise).
+    struct prediction {
+        T t_past, t_root, y_root;
+        int dir;
+    };
+
+    [[nodiscard]] prediction predict() const {
+        const prediction none{w_.t_w, w_.t_w, T(0), 0};
+        T v = T(f_(w_.t_s)) + w_.shift - w_.a * w_.y_s;
+        if (!(v != T(0)) || !is_finite(v)) return none;
+        const int dir = v > T(0) ? +1 : -1;
+        const T level = dir > 0 ? w_.up : w_.dn;
+        T t = w_.t_s + (level - w_.y_s) / v;
+        T y = T(0);
+        bool met = false;
+        for (int it = 0; it < 8; ++it) {
+            if (!(t > w_.t_s) || !(t < w_.t_w)) return none;
+            y = value(t);
+            if (abs_of(y - level) <= w_.eta / T(8)) {
+                met = true;
+                break;
+            }
+            v = T(f_(t)) + w_.shift - w_.a * y;
+            if (!(v != T(0))) break;
+            t -= (y - level) / v;
+        }
+        if (!(t > w_.t_s) || !(t < w_.t_w)) return none;
+        const T past = w_.t_s + (t - w_.t_s) * T(1.02);
+        return {past < w_.t_w ? past : w_.t_w, t, y, met ? dir : 0};
+    }
+
+    /// Constant forcing: y moves monotonically from y_s towards y_eq = g/a (a > 0), so it meets
+    /// the level on that side at most once, at a time known in closed form. nullopt hands the
+    /// decision to the general search (a <= 0, y_s not strictly between the levels, or rounding
+    /// puts the closed form's value at that time off the level).
+    [[nodiscard]] std::optional<crossing<T>> constant() const {
+        using std::log1p;
+        if (!(w_.a > T(0)) || !(w_.y_s < w_.up && w_.y_s > w_.dn)) return std::nullopt;
+        const T y_eq = (T(f_.piece_value(w_.t_s)) + w_.shift) / w_.a;
+        if (!is_finite(y_eq)) return std::nullopt;
+        const bool rising = y_eq > w_.y_s;
+        if (rising ? !(y_eq > w_.up) : !(y_eq < w_.dn)) return crossing<T>{false, w_.t_w, T(0), 0}; // settles inside
+        const T level = rising ? w_.up : w_.dn;
+        const T t = w_.t_s + log1p((w_.y_s - level) / (level - y_eq)) / w_.a;
+        if (!is_finite(t) || !(t > w_.t_s)) return std::nullopt;
+        if (!(t < w_.t_w)) return crossing<T>{false, w_.t_w, T(0), 0};
+        const T y = value(t);
+        if (!(abs_of(y - level) <= w_.eta / T(8))) return std::nullopt;
+        return crossing<T>{true, t, y, rising ? +1 : -1};
+    }
+
+    [[nodiscard]] crossing<T> root(const slab& s, T y2, T level, int dir) const {
+        using std::abs;
+        T t_last = s.t1, y_last = s.y1; // Newton asks h'(t) right after h(t): one closed form each
+        auto h = [&](T t) {
+            t_last = t;
+            y_last = value(t);
+            return y_last - level;
+        };
+        auto dh = [&](T t) { return T(f_(t)) + w_.shift - w_.a * (t == t_last ? y_last : value(t)); }; // y' from the ODE itself
+        const T t = newton_root(h, dh, s.t1, s.y1 - level, s.t2, y2 - level, w_.eta / T(8));
+        const T y = value(t);
+        const char* side = w_.side == bound::lower ? "lower" : "upper";
+        if (!(abs(y - level) <= w_.eta / T(4)) && w_.a < T(0))
+            throw blow_up_error(message("the ", side, " bound grows without limit: it reached y = ", y, " at t = ", t,
+                                        " on a decreasing resistance (finite-time blow-up)"));
+        if (!(abs(y - level) <= w_.eta / T(4)))
+            throw solver_error(message("cannot locate the time the ", side, " bound crosses y = ", level, " near t = ", t,
+                                       " finely enough (it moves more than the cell padding ", w_.eta,
+                                       " within one rounding unit of t): use a wider scalar type or rescale time"));
+        return {true, t, y, dir};
+    }
+
+    const F& f_;
+    crossing_window<T> w_;
+};
+
+} // namespace sectan::detail

@@ -1,0 +1,90 @@
+// sectan::detail: the engine, assembled once for every front end.
+//
+// solve, stepper and fleet all run the same machine: a partition of y built where the bounds go
+// (partition.hpp), two trackers that move the bounds through it (tracker.hpp), and, for solve,
+// the width certificate (width.hpp). make_engine is the one place that turns options into a
+// partition, seats it, and checks the inputs that decide where the bounds start; the front ends
+// differ only in the time scale they give it (solve: its span, steppers: 3600 s) and in how they
+// drive the trackers.
+#pragma once
+
+#include <sectan/engine/checks.hpp>
+#include <sectan/engine/partition.hpp>
+#include <sectan/engine/tracker.hpp>
+#include <sectan/options.hpp>
+
+#include <memory>
+#include <vector>
+
+namespace sectan::detail {
+
+template <class T, class R>
+class engine {
+public:
+    using partition_type = partition<T, R>;
+    using tracker_type = tracker<T, R>;
+
+    engine() = default;
+    /// The partition options `o` ask for. default_horizon: the strip measure's time scale unless
+    /// options.horizon is given; refinement k: adaptive cells sized for 0.9 width_tol / 4^k.
+    engine(const R& r, const options& o, T default_horizon, int refinement) : max_segments_(o.max_segments) {
+        const T horizon = o.horizon ? T(*o.horizon) : default_horizon;
+        if (o.edges.empty()) {
+            tol_ = T(o.width_tol.value_or(1e-6));
+            T target = tol_ * T(0.9);
+            for (int k = 0; k < refinement; ++k) target /= T(4);
+            part_ = std::make_shared<partition_type>(r, target, horizon);
+        } else {
+            part_ = std::make_shared<partition_type>(r, std::vector<T>(o.edges.begin(), o.edges.end()), horizon);
+        }
+        part_->max_cells = o.max_intervals;
+        part_->pad_scale = T(100) * tol_; // the padding floor follows width_tol (adaptive mode only)
+        if (o.anchor) anchor_ = T(*o.anchor);
+    }
+
+    /// Seats the partition (at options.anchor, else at y0) and returns the cell of a bound that
+    /// starts at y0; on an edge, the one the solution moves into (direction: the sign of y').
+    [[nodiscard]] int start(T y0, T direction) {
+        if (!anchor_) return part_->start(y0, direction);
+        (void)part_->start(*anchor_, T(0));
+        return part_->locate(y0, direction);
+    }
+    /// The cell that holds y (on an edge, the upper one), once started.
+    [[nodiscard]] int locate(T y) { return part_->locate(y); }
+    /// Checks a start value: finite and inside the resistance's domain.
+    template <class Name>
+    void require_start(T y, const Name& name) const {
+        require_in_domain(y, part_->domain_min(), name);
+    }
+    /// A bound seated at (t0, y0) in cell k.
+    [[nodiscard]] tracker_type bound_at(bound b, T t0, T y0, int k) const {
+        tracker_type tr(*part_, b, t0, y0, k);
+        tr.max_events = max_segments_;
+        return tr;
+    }
+
+    [[nodiscard]] partition_type& cells() const noexcept { return *part_; }
+    /// The partition, shared by copies of the engine (steppers of one hull, checkpoints).
+    [[nodiscard]] const std::shared_ptr<partition_type>& shared() const noexcept { return part_; }
+    void adopt(std::shared_ptr<partition_type> part) noexcept { part_ = std::move(part); }
+    /// Adaptive mode's width_tol (0 with explicit edges).
+    [[nodiscard]] T width_tol() const noexcept { return tol_; }
+    [[nodiscard]] bool adaptive() const noexcept { return tol_ > T(0); }
+    [[nodiscard]] std::size_t max_segments() const noexcept { return max_segments_; }
+
+private:
+    std::shared_ptr<partition_type> part_;
+    std::optional<T> anchor_;
+    T tol_ = T(0);
+    std::size_t max_segments_ = 50'000'000;
+};
+
+/// The engine for resistance r under options o, after checking both.
+template <class T, class R>
+[[nodiscard]] engine<T, R> make_engine(const R& r, const options& o, T default_horizon, int refinement = 0) {
+    validate_options(o);
+    sectan::validate_model(r);
+    return engine<T, R>(r, o, default_horizon, refinement);
+}
+
+} // namespace sectan::detail

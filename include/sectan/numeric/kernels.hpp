@@ -1,0 +1,166 @@
+// sectan::numeric: exponential-integrator kernels, the closed forms' building blocks: decay
+// exp(-a tau), its integral I0, the constant step y e + (F i0 + k), the monomial convolutions
+// of polynomial forcing and the complex one of a sinusoid. All in local time tau = t - t_k.
+#pragma once
+
+#include <sectan/numeric/fma.hpp>
+#include <sectan/numeric/scalar.hpp>
+
+#include <array>
+#include <cmath>
+#include <complex>
+#include <cstddef>
+
+namespace sectan::numeric {
+
+/// I0(a, tau) = integral_0^tau exp(-a (tau - s)) ds = (1 - exp(-a tau)) / a, stable for every a
+/// (including a = 0 and a < 0): expm1 keeps full relative accuracy for small a*tau.
+template <class T>
+[[nodiscard]] inline T decay_integral(T a, T tau) noexcept {
+    using std::expm1;
+    const T z = -a * tau;
+    return z == T(0) ? tau : -expm1(z) / a;
+}
+
+/// exp(-a tau) and I0(a, tau) together: one exponential; (1 - e)/a loses nothing to cancellation
+/// once |a tau| > 0.5, below that expm1 keeps I0 accurate.
+template <class T>
+struct decay_pair {
+    T e, i0;
+};
+template <class T>
+[[nodiscard]] inline decay_pair<T> decay_and_integral(T a, T tau) noexcept {
+    using std::exp;
+    using std::expm1;
+    const T z = -a * tau;
+    if (z == T(0)) return {T(1), tau};
+    if (z < T(-0.5) || z > T(0.5)) {
+        const T e = exp(z);
+        return {e, (T(1) - e) / a};
+    }
+    const T em1 = expm1(z); // one call for both: 1 + em1 is within an ulp of exp(z)
+    return {T(1) + em1, -em1 / a};
+}
+
+/// The end value of a constant-forcing step, y e + (F i0 + k): one expression for the stepper,
+/// the fleet and run_moving, whose results must agree bit for bit.
+template <class T>
+[[nodiscard]] inline T constant_step_end(T y, T e, T force, T i0, T k) noexcept {
+    return multiply_add(y, e, multiply_add(force, i0, k));
+}
+/// Its constant term: shift i0 moved outward by the rounding allowance (sg = -1 for the lower
+/// bound, +1 for the upper one).
+template <class T>
+[[nodiscard]] inline T constant_step_term(T shift, T i0, T sg, T rounding) noexcept {
+    return multiply_add(shift, i0, sg * rounding);
+}
+
+/// 1/k! for k <= 20, from a table (exact to rounding: the factorials are exact in double).
+template <class T>
+[[nodiscard]] inline T reciprocal_factorial(int k) noexcept {
+    static const auto table = [] {
+        std::array<T, 21> r{};
+        T f = T(1);
+        for (int i = 0; i <= 20; ++i) {
+            if (i > 0) f *= T(i);
+            r[static_cast<std::size_t>(i)] = T(1) / f;
+        }
+        return r;
+    }();
+    return table[static_cast<std::size_t>(k)];
+}
+
+/// 1/m for small m, from a table (the series below multiplies instead of dividing).
+template <class T>
+[[nodiscard]] inline T reciprocal(int m) noexcept {
+    static const auto table = [] {
+        std::array<T, 64> r{};
+        for (int i = 1; i < 64; ++i) r[static_cast<std::size_t>(i)] = T(1) / T(i);
+        return r;
+    }();
+    return table[static_cast<std::size_t>(m)];
+}
+
+/// I_n(a, tau) = integral_0^tau exp(-a (tau - s)) s^n ds, for n = 0..N, passed to `sink(n, I_n)`.
+/// Upward recurrence I_n = (tau^n - n I_{n-1}) / a is stable when a*tau > N; otherwise each I_n
+/// comes from its own series tau^(n+1) * sum_k (-a tau)^k n! / (n + k + 1)!, which converges fast
+/// there. No storage: polynomial forcing of any degree stays allocation-free.
+template <class T, class Sink>
+inline void monomial_convolutions(T a, T tau, int degree, Sink&& sink) {
+    using std::abs;
+    using std::exp;
+    const T z = a * tau;
+    // Upward recurrence amplifies the relative error of I_0 by at most (N+1)!/z^N: a few ulps
+    // for z > 1.5 (N <= 2) or z > 2 (N = 3), covered by the engine's 32u allowance on the
+    // response; higher degrees keep it for z > N + 1, where each step damps errors.
+    const T upward_from = degree <= 2 ? T(1.5) : (degree == 3 ? T(2) : T(degree + 1));
+    if (z > upward_from) {
+        T in = decay_integral(a, tau);
+        T tau_n = T(1);
+        sink(0, in);
+        for (int n = 1; n <= degree; ++n) {
+            tau_n *= tau;
+            in = (tau_n - T(n) * in) / a;
+            sink(n, in);
+        }
+        return;
+    }
+    // One series for the highest order, then the downward recurrence
+    // I_{n-1} = (tau^n - a I_n) / n, stable here (each step damps errors by a*tau/n < 1).
+    T tau_n1 = tau;
+    for (int n = 0; n < degree; ++n) tau_n1 *= tau; // tau^(degree+1)
+    T term = T(1) / T(degree + 1);
+    T sum = term;
+    for (int k = 1; k < 200; ++k) {
+        const int m = degree + k + 1;
+        term *= -z * (m < 64 ? reciprocal<T>(m) : T(1) / T(m));
+        sum += term;
+        if (abs(term) <= unit_roundoff<T> * abs(sum)) break;
+    }
+    T in = tau_n1 * sum;
+    if (degree <= 8) {
+        T vals[9];
+        T pows[9]; // tau^n
+        pows[0] = T(1);
+        for (int n = 1; n <= degree; ++n) pows[n] = pows[n - 1] * tau;
+        vals[degree] = in;
+        for (int n = degree; n >= 1; --n) {
+            in = (pows[n] - a * in) / T(n);
+            vals[n - 1] = in;
+        }
+        for (int n = 0; n <= degree; ++n) sink(n, vals[n]);
+        return;
+    }
+    // High degree: each order from its own series (no storage needed).
+    tau_n1 = tau;
+    for (int n = 0; n <= degree; ++n) {
+        T t = T(1) / T(n + 1);
+        T sm = t;
+        for (int k = 1; k < 200; ++k) {
+            t *= -z / T(n + k + 1);
+            sm += t;
+            if (abs(t) <= unit_roundoff<T> * abs(sm)) break;
+        }
+        sink(n, tau_n1 * sm);
+        tau_n1 *= tau;
+    }
+}
+
+/// tau * phi1(-(a + i w) tau) = integral_0^tau exp(-(a + i w)(tau - s)) ds, complex, stable for
+/// small |(a + i w) tau| (expm1 of a complex argument built from real expm1 and sin).
+template <class T>
+[[nodiscard]] inline std::complex<T> complex_decay_integral(T a, T w, T tau) noexcept {
+    using std::cos;
+    using std::exp;
+    using std::expm1;
+    using std::sin;
+    const T x = -a * tau;
+    const T y = -w * tau;
+    if (x == T(0) && y == T(0)) return {tau, T(0)};
+    const T sh = sin(y / T(2));
+    const std::complex<T> em1(expm1(x) * cos(y) - T(2) * sh * sh, exp(x) * sin(y)); // e^z - 1
+    const std::complex<T> zc(-a, -w);                                               // z / tau
+    return em1 / zc;
+}
+
+} // namespace sectan::numeric

@@ -1,0 +1,108 @@
+// sectan::numeric::rounding: the rounding policy, in one place.
+//
+// Every outward pad the library adds to absorb floating-point rounding is named here, as a
+// multiple of the unit roundoff u = epsilon(T), with the argument for it in docs/method.md
+// ("Rounding pads", the tag in brackets). Each is a wide margin over the handful of roundings
+// its expression makes: the guarantee needs the pad to be an upper bound, never a tight one, and
+// a pad of a few dozen u costs nothing measurable in bracket width. The pads are written as
+// (k u) * magnitude, k a small integer or power of two, so k u is exact and naming a pad changes
+// no bit of any result.
+#pragma once
+
+#include <sectan/numeric/scalar.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace sectan::numeric::rounding {
+
+/// [closed-form] y_s e + g i0 (+ shift i0): exp/expm1 within a few ulps, three products, two sums.
+template <class T>
+inline const T closed_form = T(32) * unit_roundoff<T>;
+/// [slab] the crossing search's enclosure of one slab: the same closed form at both ends.
+template <class T>
+inline const T slab = T(32) * unit_roundoff<T>;
+/// [line] a cell's intercepts: R at four points, a rounded slope and the products a y.
+template <class T>
+inline const T line = T(64) * unit_roundoff<T>;
+/// [width] the certified width bound of a slab: differences of values each rounded outward.
+template <class T>
+inline const T width = T(64) * unit_roundoff<T>;
+/// [crossing-time] the shortest slab the crossing search bisects, relative to |t|.
+template <class T>
+inline const T crossing_time = T(8) * unit_roundoff<T>;
+/// [hold-time] the shortest slab the hold search bisects, relative to max(|t|, 1).
+template <class T>
+inline const T hold_time = T(64) * unit_roundoff<T>;
+/// [root] a root finder's bracket is resolved when it is this wide relative to |t|.
+template <class T>
+inline const T root_bracket = T(4) * unit_roundoff<T>;
+/// [end-time] how far outside [t0, t_end] a solution still takes a time as that end (an end
+/// computed another way, e.g. T * 200 / 200.0), relative to max(|t0|, |t_end|, 1).
+template <class T>
+inline const T end_time = T(4) * unit_roundoff<T>;
+/// [cell-pad] how far beyond its edges a cell's lines stay valid, relative to the cell's scale:
+/// far above the rounding of any closed form, far below any tolerance a user asks for.
+template <class T>
+[[nodiscard]] inline T cell_pad() noexcept {
+    return std::max(T(1.0 / 68719476736.0), T(4096) * unit_roundoff<T>); // max(2^-36, 4096 u)
+}
+/// [monotone-range] a range from the values at the ends of a monotone piece (line, exponential,
+/// first-order engine response): two evaluations of a few operations each.
+template <class T>
+inline const T monotone_range = T(8) * unit_roundoff<T>;
+/// [sinusoid-range] a sinusoid's range: sin/cos of a phase that grows with |omega t|.
+template <class T>
+inline const T sinusoid_range = T(16) * unit_roundoff<T>;
+/// [polynomial-range] a polynomial's interval Horner scheme: two roundings per coefficient.
+template <class T>
+[[nodiscard]] inline T polynomial_range(std::size_t coefficients) {
+    return T(4) * T(coefficients + 1) * unit_roundoff<T>;
+}
+/// [sampled] a resampled callable's cubic: its range, and the rounding in its band estimate.
+template <class T>
+inline const T sampled_range = T(16) * unit_roundoff<T>;
+template <class T>
+inline const T sampled_band = T(64) * unit_roundoff<T>;
+/// [power-sum] interval sums of n power terms (R'' enclosures of a power_sum).
+template <class T>
+[[nodiscard]] inline T power_sum(std::size_t terms) {
+    return T(8) * T(terms) * unit_roundoff<T>;
+}
+/// [curvature-slack] R'' of a power_sum within this of 0 counts as 0 (cancelling terms).
+template <class T>
+[[nodiscard]] inline T curvature_slack(std::size_t terms) {
+    return T(1e3) * T(terms) * unit_roundoff<T>;
+}
+
+/// [closed-form] Outward allowance for y = y_s e + g i0 (+ the line's shift i0), |g| <= g_max.
+template <class T>
+[[nodiscard]] inline T closed_form_allowance(T y_s, T e, T g_max, T shift, T i0) noexcept {
+    using std::abs;
+    return closed_form<T> * (abs(y_s) * std::max(T(1), e) + (g_max + abs(shift)) * i0) + std::numeric_limits<T>::min();
+}
+
+/// [constant-step] The constant-forcing step y_e = y_s e + (F i0 + (shift i0 +- allowance)) of a
+/// bound that starts and ends in an interval [y_min, y_max] (width w, within [-m, m]), whatever F
+/// is: the allowance depends on the interval and the step only, so a stepper folds it into the
+/// constant term once per cell and pays no rounding work per step. It holds because the rounding
+/// errors of y_s e, F i0, the sums, and of e and i0 themselves are a few ulps of m max(1, e),
+/// |F| i0 and |shift| i0; and |F i0| = |y_e - y_s e - shift i0| <= w + m |1 - e| + |shift| i0
+/// (constant_step_force_term; up to a few ulps) because both ends lie in the interval.
+/// run_moving checks that bound and adds closed_form u |F| i0 when it fails. Non-decreasing in
+/// the step length (max(1, e), |1 - e| and i0 are), so a segment's allowance at its end also
+/// covers the closed form at every time inside it.
+template <class T>
+[[nodiscard]] inline T constant_step_force_term(T m, T w, T e, T i0, T abs_shift) noexcept {
+    using std::abs;
+    return w + m * abs(T(1) - e) + abs_shift * i0;
+}
+template <class T>
+[[nodiscard]] inline T constant_step_allowance(T m, T w, T e, T i0, T abs_shift) noexcept {
+    const T e1 = std::max(T(1), e);
+    return closed_form<T> * (m * e1 + constant_step_force_term(m, w, e, i0, abs_shift) + abs_shift * i0) +
+           std::numeric_limits<T>::min();
+}
+
+} // namespace sectan::numeric::rounding
