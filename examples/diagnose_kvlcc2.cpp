@@ -18,13 +18,13 @@
 // body frame with the heading psi: u_b = u cos psi + v sin psi, v_b = -u sin psi + v cos psi.
 // --as-given diagnoses the columns as they are. --decimate N keeps every N-th sample (to check
 // that a coarser sampling leaves the result unchanged).
-#include <sectan/diagnosis/ambiguity.hpp>
-#include <sectan/diagnosis/channels.hpp>
-#include <sectan/diagnosis/csv.hpp>
-#include <sectan/diagnosis/diagnose.hpp>
-#include <sectan/diagnosis/html_report.hpp>
-#include <sectan/diagnosis/model.hpp>
-#include <sectan/diagnosis/report.hpp>
+#include <sectan/diagnosis/fit/ambiguity.hpp>
+#include <sectan/diagnosis/model/channels.hpp>
+#include <sectan/diagnosis/data/csv.hpp>
+#include <sectan/diagnosis/pipeline/diagnose.hpp>
+#include <sectan/diagnosis/report/html.hpp>
+#include <sectan/diagnosis/model/model.hpp>
+#include <sectan/diagnosis/report/json.hpp>
 
 #include <chrono>
 #include <cmath>

@@ -1,6 +1,6 @@
 // libFuzzer target for the trial-data CSV reader: any input either parses or is refused with a
 // sectan::input_error; anything else (another exception, a crash, a sanitizer report) is a bug.
-#include <sectan/diagnosis/csv.hpp>
+#include <sectan/diagnosis/data/csv.hpp>
 
 #include <cmath>
 #include <cstddef>

@@ -3,8 +3,8 @@
 // $SECTAN_BLIND_REPORT (default: blind_scores.md in the working directory).
 #include "diagnosis_catch.hpp"
 
-#include <sectan/diagnosis/diagnose.hpp>
-#include <sectan/diagnosis/synth.hpp>
+#include <sectan/diagnosis/pipeline/diagnose.hpp>
+#include <sectan/diagnosis/testing/synth.hpp>
 
 #include <algorithm>
 #include <chrono>

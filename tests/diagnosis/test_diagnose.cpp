@@ -1,9 +1,9 @@
 // End-to-end diagnosis on small generated data sets and the pinned report schema.
 #include "diagnosis_catch.hpp"
 
-#include <sectan/diagnosis/diagnose.hpp>
-#include <sectan/diagnosis/report.hpp>
-#include <sectan/diagnosis/synth.hpp>
+#include <sectan/diagnosis/pipeline/diagnose.hpp>
+#include <sectan/diagnosis/report/json.hpp>
+#include <sectan/diagnosis/testing/synth.hpp>
 
 #include <sstream>
 

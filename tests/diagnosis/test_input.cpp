@@ -1,9 +1,9 @@
 // Bad input is an input_error naming file, line and column; good input is read faithfully.
 #include "diagnosis_catch.hpp"
 
-#include <sectan/diagnosis/csv.hpp>
-#include <sectan/diagnosis/effects.hpp>
-#include <sectan/diagnosis/model.hpp>
+#include <sectan/diagnosis/data/csv.hpp>
+#include <sectan/diagnosis/model/effects.hpp>
+#include <sectan/diagnosis/model/model.hpp>
 
 #include <string>
 

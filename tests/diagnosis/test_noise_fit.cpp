@@ -1,10 +1,10 @@
 // Noise estimate (white and AR(1)), the Ceres fit, and its standard errors.
 #include "diagnosis_catch.hpp"
 
-#include <sectan/diagnosis/evaluate.hpp>
-#include <sectan/diagnosis/fit.hpp>
-#include <sectan/diagnosis/noise.hpp>
-#include <sectan/diagnosis/synth.hpp>
+#include <sectan/diagnosis/fit/evaluate.hpp>
+#include <sectan/diagnosis/fit/fit.hpp>
+#include <sectan/diagnosis/data/noise.hpp>
+#include <sectan/diagnosis/testing/synth.hpp>
 
 #include <cmath>
 #include <random>

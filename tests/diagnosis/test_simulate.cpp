@@ -2,10 +2,10 @@
 // independent CVODE truth of the generator, its Jet derivatives, and the nominal envelope.
 #include "diagnosis_catch.hpp"
 
-#include <sectan/diagnosis/envelope.hpp>
-#include <sectan/diagnosis/fit.hpp>
-#include <sectan/diagnosis/simulate.hpp>
-#include <sectan/diagnosis/synth.hpp>
+#include <sectan/diagnosis/model/envelope.hpp>
+#include <sectan/diagnosis/fit/fit.hpp>
+#include <sectan/diagnosis/model/simulate.hpp>
+#include <sectan/diagnosis/testing/synth.hpp>
 
 #include <cmath>
 

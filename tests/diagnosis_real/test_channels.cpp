@@ -4,12 +4,12 @@
 #undef CHECK // glog's CHECK would replace Catch's
 #include "sectan_catch.hpp"
 
-#include <sectan/diagnosis/ambiguity.hpp>
-#include <sectan/diagnosis/channels.hpp>
-#include <sectan/diagnosis/diagnose.hpp>
-#include <sectan/diagnosis/holdout.hpp>
-#include <sectan/diagnosis/html_report.hpp>
-#include <sectan/diagnosis/report.hpp>
+#include <sectan/diagnosis/fit/ambiguity.hpp>
+#include <sectan/diagnosis/model/channels.hpp>
+#include <sectan/diagnosis/pipeline/diagnose.hpp>
+#include <sectan/diagnosis/fit/holdout.hpp>
+#include <sectan/diagnosis/report/html.hpp>
+#include <sectan/diagnosis/report/json.hpp>
 
 #include <cmath>
 #include <cstdlib>

@@ -1,13 +1,13 @@
 // sectan-diagnose: sim-to-real gap diagnosis of trial data against a nominal model.
-#include <sectan/diagnosis/ambiguity.hpp>
-#include <sectan/diagnosis/channels.hpp>
-#include <sectan/diagnosis/csv.hpp>
-#include <sectan/diagnosis/diagnose.hpp>
-#include <sectan/diagnosis/effects.hpp>
-#include <sectan/diagnosis/holdout.hpp>
-#include <sectan/diagnosis/html_report.hpp>
-#include <sectan/diagnosis/model.hpp>
-#include <sectan/diagnosis/report.hpp>
+#include <sectan/diagnosis/fit/ambiguity.hpp>
+#include <sectan/diagnosis/model/channels.hpp>
+#include <sectan/diagnosis/data/csv.hpp>
+#include <sectan/diagnosis/pipeline/diagnose.hpp>
+#include <sectan/diagnosis/model/effects.hpp>
+#include <sectan/diagnosis/fit/holdout.hpp>
+#include <sectan/diagnosis/report/html.hpp>
+#include <sectan/diagnosis/model/model.hpp>
+#include <sectan/diagnosis/report/json.hpp>
 
 #include <CLI/CLI.hpp>
 

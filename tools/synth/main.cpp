@@ -1,6 +1,6 @@
 // sectan-synth: writes blind-test trial data from a true ship with withheld effects.
-#include <sectan/diagnosis/model.hpp>
-#include <sectan/diagnosis/synth.hpp>
+#include <sectan/diagnosis/model/model.hpp>
+#include <sectan/diagnosis/testing/synth.hpp>
 
 #include <CLI/CLI.hpp>
 

@@ -11,7 +11,7 @@
 // unique cause.
 #pragma once
 
-#include <sectan/diagnosis/diagnose.hpp>
+#include <sectan/diagnosis/pipeline/diagnose.hpp>
 
 #include <nlohmann/json.hpp>
 

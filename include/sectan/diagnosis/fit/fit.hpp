@@ -6,7 +6,7 @@
 // come from ceres::Covariance (the caller scales them by the residual variance).
 #pragma once
 
-#include <sectan/diagnosis/simulate.hpp>
+#include <sectan/diagnosis/model/simulate.hpp>
 
 #include <ceres/ceres.h>
 #include <ceres/covariance.h>

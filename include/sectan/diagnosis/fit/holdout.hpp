@@ -8,7 +8,7 @@
 // diagnose() does on the data (a high-pass of the nominal residual): new trials may be noisier.
 #pragma once
 
-#include <sectan/diagnosis/diagnose.hpp>
+#include <sectan/diagnosis/pipeline/diagnose.hpp>
 
 #include <nlohmann/json.hpp>
 

@@ -1,7 +1,7 @@
 // sectan::diagnosis: the report (pinned JSON schema "sectan.diagnosis/1") and the human summary.
 #pragma once
 
-#include <sectan/diagnosis/diagnose.hpp>
+#include <sectan/diagnosis/pipeline/diagnose.hpp>
 
 #include <nlohmann/json.hpp>
 

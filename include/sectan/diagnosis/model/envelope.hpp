@@ -4,8 +4,8 @@
 // bracketed by sectan::solve with a width tolerance far below the noise.
 #pragma once
 
-#include <sectan/diagnosis/csv.hpp>
-#include <sectan/diagnosis/model.hpp>
+#include <sectan/diagnosis/data/csv.hpp>
+#include <sectan/diagnosis/model/model.hpp>
 
 #include <sectan/forcing.hpp>
 #include <sectan/resistance.hpp>

@@ -19,8 +19,8 @@
 // (diagnose_options::pair_anchors), which keeps the search affordable.
 #pragma once
 
-#include <sectan/diagnosis/effects.hpp>
-#include <sectan/diagnosis/simulate.hpp> // detail::value_of
+#include <sectan/diagnosis/model/effects.hpp>
+#include <sectan/diagnosis/model/simulate.hpp> // detail::value_of
 #include <sectan/error.hpp>
 
 #include <algorithm>

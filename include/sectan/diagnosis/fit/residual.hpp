@@ -7,8 +7,8 @@
 // independent value per fitting window, since neighbouring derivatives share samples).
 #pragma once
 
-#include <sectan/diagnosis/csv.hpp>
-#include <sectan/diagnosis/model.hpp>
+#include <sectan/diagnosis/data/csv.hpp>
+#include <sectan/diagnosis/model/model.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -5,8 +5,8 @@
 // residual is what the model could not predict. With a single run the in-sample residual is used.
 #pragma once
 
-#include <sectan/diagnosis/fit.hpp>
-#include <sectan/diagnosis/noise.hpp>
+#include <sectan/diagnosis/fit/fit.hpp>
+#include <sectan/diagnosis/data/noise.hpp>
 
 #include <cmath>
 #include <limits>

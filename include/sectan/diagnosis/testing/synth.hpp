@@ -9,8 +9,8 @@
 #pragma once
 
 #include <sectan/cvode.hpp>
-#include <sectan/diagnosis/csv.hpp>
-#include <sectan/diagnosis/model.hpp>
+#include <sectan/diagnosis/data/csv.hpp>
+#include <sectan/diagnosis/model/model.hpp>
 #include <sectan/error.hpp>
 
 #include <algorithm>

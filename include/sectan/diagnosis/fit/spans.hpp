@@ -6,9 +6,9 @@
 // where the nominal model's phase (accelerating/decelerating/steady) changes.
 #pragma once
 
-#include <sectan/diagnosis/csv.hpp>
-#include <sectan/diagnosis/envelope.hpp>
-#include <sectan/diagnosis/noise.hpp>
+#include <sectan/diagnosis/data/csv.hpp>
+#include <sectan/diagnosis/model/envelope.hpp>
+#include <sectan/diagnosis/data/noise.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -12,11 +12,11 @@
 //    that explain the data equally well listed as ambiguous).
 #pragma once
 
-#include <sectan/diagnosis/envelope.hpp>
-#include <sectan/diagnosis/evaluate.hpp>
-#include <sectan/diagnosis/parallel.hpp>
-#include <sectan/diagnosis/residual.hpp>
-#include <sectan/diagnosis/spans.hpp>
+#include <sectan/diagnosis/model/envelope.hpp>
+#include <sectan/diagnosis/fit/evaluate.hpp>
+#include <sectan/diagnosis/pipeline/parallel.hpp>
+#include <sectan/diagnosis/fit/residual.hpp>
+#include <sectan/diagnosis/fit/spans.hpp>
 
 #include <algorithm>
 #include <functional>

@@ -8,10 +8,10 @@
 // files, so the page opens anywhere.
 #pragma once
 
-#include <sectan/diagnosis/ambiguity.hpp>
-#include <sectan/diagnosis/diagnose.hpp>
-#include <sectan/diagnosis/holdout.hpp>
-#include <sectan/diagnosis/plots.hpp>
+#include <sectan/diagnosis/fit/ambiguity.hpp>
+#include <sectan/diagnosis/pipeline/diagnose.hpp>
+#include <sectan/diagnosis/fit/holdout.hpp>
+#include <sectan/diagnosis/report/gnuplot.hpp>
 
 #include <algorithm>
 #include <cmath>

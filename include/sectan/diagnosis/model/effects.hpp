@@ -9,8 +9,8 @@
 // resolver for an id grammar; nothing here needs to change.
 #pragma once
 
-#include <sectan/diagnosis/csv.hpp>
-#include <sectan/diagnosis/model.hpp>
+#include <sectan/diagnosis/data/csv.hpp>
+#include <sectan/diagnosis/model/model.hpp>
 #include <sectan/error.hpp>
 
 #include <ceres/jet.h>

@@ -7,7 +7,7 @@
 // scalar so ceres::Jet differentiates it. Accuracy against CVODE is checked in the tests.
 #pragma once
 
-#include <sectan/diagnosis/effects.hpp>
+#include <sectan/diagnosis/model/effects.hpp>
 
 #include <algorithm>
 #include <cmath>
