@@ -18,13 +18,7 @@
 // body frame with the heading psi: u_b = u cos psi + v sin psi, v_b = -u sin psi + v cos psi.
 // --as-given diagnoses the columns as they are. --decimate N keeps every N-th sample (to check
 // that a coarser sampling leaves the result unchanged).
-#include <sectan/diagnosis/fit/ambiguity.hpp>
-#include <sectan/diagnosis/model/channels.hpp>
-#include <sectan/diagnosis/data/csv.hpp>
-#include <sectan/diagnosis/pipeline/diagnose.hpp>
-#include <sectan/diagnosis/report/html.hpp>
-#include <sectan/diagnosis/model/model.hpp>
-#include <sectan/diagnosis/report/json.hpp>
+#include <sectan/diagnosis/diagnosis.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -171,15 +165,14 @@ int main(int argc, char** argv) {
             decimated(as_given ? dg::read_trial_csv(csv) : to_body_frame(dg::read_trial_csv(csv)), decimate);
         dg::channel_term_options terms;
         terms.speed_scaled = true; // x^2*speed^2: rudder and hull forces scale with the dynamic pressure
-        const auto registry = dg::catalogue_with_channels(terms);
-        dg::diagnose_options opt;
+        dg::diagnosis_options opt;
+        opt.registry = dg::catalogue_with_channels(terms);
         opt.jobs = jobs;
-        auto d = dg::diagnose(model, data, registry, opt);
-        const auto amb = dg::find_ambiguity(d, model, data);
-        dg::apply_ambiguity(d, amb);
+        const auto result = dg::run_diagnosis(model, data, opt);
+        const auto& d = result.findings;
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-        dg::print_summary(d, std::cout);
+        dg::print_summary(result, std::cout);
         std::printf("frame: %s\n", as_given ? "as given (earth-fixed speed and v)" : "body (surge u_b, sway v_b)");
         if (decimate > 1) std::printf("decimated: every %u-th sample\n", decimate);
         std::printf("diagnosis of %zu runs, %zu samples, %zu candidates: %.1f s wall\n", d.runs, d.samples,
@@ -215,9 +208,8 @@ int main(int argc, char** argv) {
             }
         }
 
-        auto report = dg::to_json(d);
+        auto report = dg::to_json(result);
         report["best_refitted_per_run"] = per_run;
-        dg::add_ambiguity_json(report, d, amb);
         report["zigzag_phases"] = nlohmann::json::array();
         for (const auto& p : phases)
             report["zigzag_phases"].push_back({{"run", p.run}, {"r_max", p.r_max},
@@ -233,8 +225,7 @@ int main(int argc, char** argv) {
         if (!html_path.empty()) {
             dg::html_options ho;
             ho.title = "KVLCC2 zigzags (HSVA): sim-to-real gap of a straight-line surge model";
-            ho.ambiguous = &amb;
-            dg::write_html_report(html_path, d, data, ho);
+            dg::write_html_report(html_path, result, ho);
             std::cout << "wrote " << html_path << '\n';
         }
 
@@ -247,8 +238,8 @@ int main(int argc, char** argv) {
                     ++failures;
                 }
             };
-            expect(d.verdict.status == "explained" || d.verdict.status == "unexplained",
-                   "verdict is explained or unexplained (the gap is real), got '" + d.verdict.status + "'");
+            expect(d.verdict.status == dg::verdict_status::explained || d.verdict.status == dg::verdict_status::unexplained,
+                   "verdict is explained or unexplained (the gap is real), got '" + to_string(d.verdict.status) + "'");
             expect(!d.candidates.empty() && std::isfinite(d.candidates.front().shrink) &&
                        d.candidates.front().shrink > -1 && d.candidates.front().shrink <= 1,
                    "held-out shrink of the best candidate computed");

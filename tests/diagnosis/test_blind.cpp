@@ -100,7 +100,7 @@ TEST_CASE("blind suite: withheld effects, scored against the targets") {
         sc.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         sc.kind = bc.kind;
         sc.truth = describe(bc);
-        sc.verdict = d.verdict.status;
+        sc.verdict = to_string(d.verdict.status);
         for (const auto& e : d.verdict.effects) sc.verdict += " " + e;
         if (!d.verdict.ambiguous_with.empty()) sc.verdict += " (ambiguous with " + std::to_string(d.verdict.ambiguous_with.size()) + ")";
         sc.shrink = d.verdict.shrink;
@@ -124,11 +124,11 @@ TEST_CASE("blind suite: withheld effects, scored against the targets") {
         std::set<std::string> truth_ids;
         for (const auto& e : bc.effects) truth_ids.insert(e.id);
         const std::set<std::string> top(d.verdict.effects.begin(), d.verdict.effects.end());
-        if (bc.kind == "null") sc.right = d.verdict.status == "none";
-        else if (bc.kind == "outside") sc.right = d.verdict.status == "unexplained";
+        if (bc.kind == "null") sc.right = d.verdict.status == verdict_status::none;
+        else if (bc.kind == "outside") sc.right = d.verdict.status == verdict_status::unexplained;
         else {
             sc.eligible = sc.gap_sigma > 5;
-            if (d.verdict.status == "explained") {
+            if (d.verdict.status == verdict_status::explained) {
                 sc.right = top == truth_ids;
                 for (const auto& alt : d.verdict.ambiguous_with)
                     if (!sc.right && std::set<std::string>(alt.begin(), alt.end()) == truth_ids) sc.right = sc.ambiguous = true;

@@ -3,6 +3,7 @@
 
 #include <sectan/diagnosis/pipeline/diagnose.hpp>
 #include <sectan/diagnosis/report/json.hpp>
+#include <sectan/diagnosis/report/summary.hpp>
 #include <sectan/diagnosis/testing/synth.hpp>
 
 #include <sstream>
@@ -30,7 +31,7 @@ synth_result small(std::vector<truth_effect> effs, unsigned long long seed, bool
 TEST_CASE("nominal data: verdict none, no spans") {
     const auto s = small({}, 21);
     const auto d = diagnose(synth_config{}.ship, s.data, catalogue(), {});
-    CHECK(d.verdict.status == "none");
+    CHECK(d.verdict.status == verdict_status::none);
     CHECK(d.spans.empty());
     CHECK(d.noise.sigma == Approx(0.05).epsilon(0.08));
 }
@@ -46,7 +47,7 @@ TEST_CASE("thrust_scale: explained, parameter recovered, report schema") {
         last_total = total;
     };
     const auto d = diagnose(synth_config{}.ship, s.data, catalogue(), o);
-    REQUIRE(d.verdict.status == "explained");
+    REQUIRE(d.verdict.status == verdict_status::explained);
     CHECK(d.verdict.effects == std::vector<std::string>{"thrust_scale"});
     CHECK(d.verdict.params.at("thrust_scale.eta") == Approx(0.9).epsilon(0.01));
     CHECK(d.verdict.shrink > 0.8);
@@ -91,7 +92,7 @@ TEST_CASE("--effects restricts the candidates; a missing channel is skipped with
 TEST_CASE("an out-of-catalogue hump is not attributed") {
     const auto s = small({{"hump", {{"amplitude", 1.2e5}, {"speed", 7.0}, {"width", 0.4}}}}, 24);
     const auto d = diagnose(synth_config{}.ship, s.data, catalogue(), {});
-    CHECK(d.verdict.status == "unexplained");
+    CHECK(d.verdict.status == verdict_status::unexplained);
     CHECK_FALSE(d.spans.empty());
     CHECK_FALSE(d.candidates.empty()); // the best candidate is still reported
 }
@@ -116,7 +117,7 @@ TEST_CASE("degenerate data gives a verdict or a sectan error, never a crash") {
     for (const auto& d : {make(0, 0, 1), make(1e6, 8, 1), make(1e6, 8, 1e4), make(0, -3, 1), make(1e9, 0.5, 0.01)}) {
         try {
             const auto r = diagnose(m, d, catalogue(), {});
-            CHECK((r.verdict.status == "none" || r.verdict.status == "explained" || r.verdict.status == "unexplained"));
+            CHECK((r.verdict.status == verdict_status::none || r.verdict.status == verdict_status::explained || r.verdict.status == verdict_status::unexplained));
         } catch (const sectan::error& e) {
             CHECK(std::string(e.what()).size() > 0);
         }

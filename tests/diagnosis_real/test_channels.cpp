@@ -4,12 +4,7 @@
 #undef CHECK // glog's CHECK would replace Catch's
 #include "sectan_catch.hpp"
 
-#include <sectan/diagnosis/fit/ambiguity.hpp>
-#include <sectan/diagnosis/model/channels.hpp>
-#include <sectan/diagnosis/pipeline/diagnose.hpp>
-#include <sectan/diagnosis/fit/holdout.hpp>
-#include <sectan/diagnosis/report/html.hpp>
-#include <sectan/diagnosis/report/json.hpp>
+#include <sectan/diagnosis/diagnosis.hpp>
 
 #include <cmath>
 #include <cstdlib>
@@ -176,12 +171,13 @@ TEST_CASE("channel force: value, speed dependence, skip reasons") {
 TEST_CASE("a withheld channel force is found, recovered, and the correlated twin flagged ambiguous") {
     const double k_true = -40.0;
     const auto data = make_data({0.5, 1.0, 0.8}, k_true, 11);
-    const auto reg = catalogue_with_channels();
-    diagnose_options o;
+    diagnosis_options o;
+    o.registry = catalogue_with_channels();
     o.jobs = 2;
     o.effects = {"force:x^2", "force:y^2", "force:x", "force:x*|x|", "constant_resistance", "added_mass"};
-    auto d = diagnose(ship, data, reg, o);
-    REQUIRE(d.verdict.status == "explained");
+    const auto r = run_diagnosis(ship, data, o);
+    const auto& d = r.findings;
+    REQUIRE(d.verdict.status == verdict_status::explained);
     REQUIRE(!d.candidates.empty());
     const auto& best = d.candidates.front();
     // x^2 and y^2 = 4 x^2 are the same force: either may win, with the matching scale.
@@ -191,16 +187,13 @@ TEST_CASE("a withheld channel force is found, recovered, and the correlated twin
     CHECK(std::abs(best.params[0] - k_expect) <= std::max(0.1 * std::abs(k_expect), 2 * best.stderr_params[0]));
     CHECK(best.shrink > 0.8);
 
-    const auto amb = find_ambiguity(d, ship, data);
-    apply_ambiguity(d, amb);
     const std::string twin = id == "force:x^2" ? "force:y^2" : "force:x^2";
     bool flagged = false;
     for (const auto& ids : d.verdict.ambiguous_with) flagged = flagged || ids == std::vector<std::string>{twin};
     CHECK(flagged);
     // force:x (odd in x) is not the twin.
     for (const auto& ids : d.verdict.ambiguous_with) CHECK(ids != std::vector<std::string>{"force:x"});
-    auto j = to_json(d);
-    add_ambiguity_json(j, d, amb);
+    const auto j = to_json(r);
     CHECK(j["candidates"][0]["ambiguous_with"].size() >= 1);
     CHECK(j["verdict"]["ambiguous_with"].size() >= 1);
 }
@@ -220,10 +213,15 @@ TEST_CASE("holdout: fitted on the data file, scored on the holdout file") {
     const auto train = make_data({0.5, 1.0, 0.8}, -40.0, 21);
     auto hold = make_data({0.9, 0.7}, -40.0, 22, false, 0.006);
     hold.source = "holdout.csv";
-    diagnose_options o;
+    diagnosis_options o;
+    o.registry = catalogue_with_channels();
     o.effects = {"force:x^2", "force:x", "constant_resistance"};
-    auto d = diagnose(ship, train, catalogue_with_channels(), o);
-    const auto s = apply_holdout(d, ship, hold, o);
+    o.holdout = hold;
+    const auto r = run_diagnosis(ship, train, o);
+    REQUIRE(r.holdout);
+    const auto& s = *r.holdout;
+    const auto& d = r.findings;
+    CHECK(to_json(r)["heldout_method"] == "holdout file");
     CHECK(s.runs == std::vector<std::string>{"run1", "run2"});
     CHECK(s.noise.sigma == Approx(0.006).epsilon(0.25));
     CHECK(s.nominal_gap > 10 * s.noise.sigma);
@@ -233,7 +231,7 @@ TEST_CASE("holdout: fitted on the data file, scored on the holdout file") {
     CHECK(best.heldout_run_rms.size() == 2);
     CHECK_FALSE(best.heldout_is_in_sample);
     CHECK(best.shrink > 0.8);
-    CHECK(d.verdict.status == "explained");
+    CHECK(d.verdict.status == verdict_status::explained);
     // Ranked by the holdout error.
     for (std::size_t i = 1; i < d.candidates.size(); ++i)
         CHECK(d.candidates[i - 1].heldout_rms <= d.candidates[i].heldout_rms);
@@ -250,8 +248,9 @@ TEST_CASE("holdout: fitted on the data file, scored on the holdout file") {
     auto bad = hold;
     for (auto& r : bad.runs) r.channels.erase("x");
     bad.channel_names = {"y"};
-    auto d2 = diagnose(ship, train, catalogue_with_channels(), o);
-    (void)apply_holdout(d2, ship, bad, o);
+    o.holdout = bad;
+    const auto r2 = run_diagnosis(ship, train, o);
+    const auto& d2 = r2.findings;
     REQUIRE(!d2.candidates.empty());
     CHECK(d2.candidates.front().spec.ids().at(0) == "constant_resistance");
     CHECK_FALSE(d2.candidates.back().usable);
@@ -262,14 +261,13 @@ TEST_CASE("holdout: fitted on the data file, scored on the holdout file") {
 
 TEST_CASE("HTML report: one figure per run plus the resistance figure, tables, verdict") {
     const auto data = make_data({0.5, 1.0, 0.8}, -40.0, 31);
-    diagnose_options o;
+    diagnosis_options o;
+    o.registry = catalogue_with_channels();
     o.effects = {"force:x^2", "constant_resistance"};
-    auto d = diagnose(ship, data, catalogue_with_channels(), o);
-    const auto amb = find_ambiguity(d, ship, data);
+    const auto r = run_diagnosis(ship, data, o);
     html_options ho;
     ho.title = "synthetic channel force";
-    ho.ambiguous = &amb;
-    const std::string page = html_report(d, data, ho);
+    const std::string page = html_report(r, ho);
     std::size_t svgs = 0;
     for (auto p = page.find("<svg"); p != std::string::npos; p = page.find("<svg", p + 1)) ++svgs;
     CHECK(svgs == data.runs.size() + 1);
@@ -278,7 +276,7 @@ TEST_CASE("HTML report: one figure per run plus the resistance figure, tables, v
     CHECK(page.find("force:x^2") != std::string::npos);
     CHECK(page.find("<script") == std::string::npos); // self-contained, static
     if (const char* out = std::getenv("SECTAN_HTML_OUT"); out && *out) {
-        write_html_report(out, d, data, ho);
+        write_html_report(out, r, ho);
         CHECK(std::ifstream(out).good());
     }
 }

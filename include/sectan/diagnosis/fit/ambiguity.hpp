@@ -7,13 +7,12 @@
 //   - the extra force each adds to the nominal model along its own fitted trajectory (the force
 //     the nominal model would need to follow that trajectory, so effects that change mass,
 //     resistance or thrust are comparable with force terms) has correlation >= min_correlation.
-// The verdict then lists the candidates ambiguous with the best one, rather than claiming a
-// unique cause.
+// The verdict (pipeline/verdict.hpp) then lists the candidates ambiguous with the best one,
+// rather than claiming a unique cause.
 #pragma once
 
-#include <sectan/diagnosis/pipeline/diagnose.hpp>
-
-#include <nlohmann/json.hpp>
+#include <sectan/diagnosis/fit/evaluate.hpp>
+#include <sectan/diagnosis/model/simulate.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -29,7 +28,7 @@ struct ambiguity_options {
 };
 
 struct ambiguity {
-    /// Per candidate (index into diagnosis::candidates): the indices ambiguous with it.
+    /// Per candidate (index into the ranking): the indices ambiguous with it.
     std::vector<std::vector<std::size_t>> with;
     /// Correlation of the equivalent force of each compared candidate with the best one's.
     std::vector<double> correlation_with_best;
@@ -88,21 +87,21 @@ struct ambiguity {
     return sab / std::sqrt(saa * sbb);
 }
 
-/// Finds the ambiguous pairs among the best candidates of `d` (fitted on `data`).
-[[nodiscard]] inline ambiguity find_ambiguity(const diagnosis& d, const nominal_model& m, const trial_data& data,
-                                              const ambiguity_options& o = {}) {
+/// Finds the ambiguous pairs among the best of `ranked` (candidates fitted on `data`, best first).
+[[nodiscard]] inline ambiguity find_ambiguity(const std::vector<candidate_result>& ranked, const nominal_model& m,
+                                              const trial_data& data, const ambiguity_options& o = {}) {
     ambiguity a;
-    a.with.resize(d.candidates.size());
-    a.correlation_with_best.assign(d.candidates.size(), std::nan(""));
-    const std::size_t n = std::min(o.max_candidates, d.candidates.size());
+    a.with.resize(ranked.size());
+    a.correlation_with_best.assign(ranked.size(), std::nan(""));
+    const std::size_t n = std::min(o.max_candidates, ranked.size());
     std::vector<std::vector<double>> force(n);
-    for (std::size_t i = 0; i < n; ++i) force[i] = equivalent_force(m, data, d.candidates[i]);
+    for (std::size_t i = 0; i < n; ++i) force[i] = equivalent_force(m, data, ranked[i]);
     for (std::size_t i = 0; i < n; ++i) {
-        const auto& ci = d.candidates[i];
+        const auto& ci = ranked[i];
         if (!ci.usable) continue;
         if (!force.empty() && !force[0].empty()) a.correlation_with_best[i] = correlation(force[0], force[i]);
         for (std::size_t j = i + 1; j < n; ++j) {
-            const auto& cj = d.candidates[j];
+            const auto& cj = ranked[j];
             if (!cj.usable) continue;
             const double g = std::max(ci.heldout_gap, cj.heldout_gap);
             const bool near = std::abs(ci.heldout_gap - cj.heldout_gap) <= o.gap_tolerance * g;
@@ -113,50 +112,6 @@ struct ambiguity {
         }
     }
     return a;
-}
-
-/// Adds the candidates ambiguous with the best one to the verdict (explained or unexplained).
-inline void apply_ambiguity(diagnosis& d, const ambiguity& a) {
-    if (d.candidates.empty() || a.with.empty() || d.verdict.status == "none") return;
-    auto& v = d.verdict;
-    bool added = false;
-    for (std::size_t j : a.with[0]) {
-        const auto ids = d.candidates[j].spec.ids();
-        if (std::find(v.ambiguous_with.begin(), v.ambiguous_with.end(), ids) == v.ambiguous_with.end()) {
-            v.ambiguous_with.push_back(ids);
-            added = true;
-        }
-    }
-    if (added || !v.ambiguous_with.empty()) {
-        std::string names;
-        for (const auto& ids : v.ambiguous_with) {
-            std::string s;
-            for (const auto& e : ids) s += (s.empty() ? "" : "+") + e;
-            names += (names.empty() ? "" : ", ") + s;
-        }
-        v.reason += "; indistinguishable on this data from " + names +
-                    " (near-equal held-out gap and correlated force history, or equal held-out error)";
-    }
-}
-
-/// Adds `ambiguous_with` (lists of effect ids) and the force correlation to every candidate of
-/// a report made by to_json(d).
-inline void add_ambiguity_json(nlohmann::json& report, const diagnosis& d, const ambiguity& a,
-                               const ambiguity_options& o = {}) {
-    auto& cs = report["candidates"];
-    for (std::size_t i = 0; i < cs.size() && i < d.candidates.size(); ++i) {
-        nlohmann::json w = nlohmann::json::array();
-        if (i < a.with.size())
-            for (std::size_t j : a.with[i]) w.push_back(d.candidates[j].spec.ids());
-        cs[i]["ambiguous_with"] = w;
-        const double c = i < a.correlation_with_best.size() ? a.correlation_with_best[i] : NAN;
-        cs[i]["force_correlation_with_best"] = std::isfinite(c) ? nlohmann::json(c) : nlohmann::json(nullptr);
-    }
-    report["verdict"]["ambiguous_with"] = d.verdict.ambiguous_with;
-    report["verdict"]["reason"] = d.verdict.reason;
-    report["ambiguity_rule"] = {{"gap_tolerance", o.gap_tolerance}, {"min_correlation", o.min_correlation},
-                                {"rule", "held-out gaps within gap_tolerance (relative) and extra-force histories "
-                                         "correlated >= min_correlation"}};
 }
 
 } // namespace sectan::diagnosis

@@ -31,6 +31,11 @@ struct candidate_result {
     bool heldout_is_in_sample = false;
 };
 
+/// An effect left out of the ranking, and why (a column the data lacks, a constant channel...).
+struct skipped_effect {
+    std::string id, reason;
+};
+
 /// gap = sqrt(max(rms^2 - sigma^2, 0)).
 [[nodiscard]] inline double gap_of(double rms, double sigma) { return std::sqrt(std::max(rms * rms - sigma * sigma, 0.0)); }
 

@@ -1,19 +1,18 @@
 // sectan::diagnosis: calibrate here, validate there (`--holdout FILE.csv`).
 //
-// The candidates are fitted on the runs of the data file (diagnose()); each is then frozen and
-// predicts every run of the holdout file, only the run's initial speed being fitted (it is a
-// nuisance, as in leave-one-run-out). The held-out metrics of every candidate (RMS, gap, shrink,
-// per-run RMS) are replaced by these, the ranking is redone, and so is the verdict, with the
-// same rules as diagnose(). The noise of the holdout trials is estimated on them, the same way
-// diagnose() does on the data (a high-pass of the nominal residual): new trials may be noisier.
+// A candidate fitted on the runs of the data file is frozen and predicts every run of the
+// holdout file, only the run's initial speed being fitted (it is a nuisance, as in
+// leave-one-run-out). The noise of the holdout trials is estimated on them, the same way the
+// pipeline does on the data (a high-pass of the nominal residual): new trials may be noisier.
+// The pipeline (pipeline/run.hpp) rescores every candidate with these and ranks them again.
 #pragma once
 
-#include <sectan/diagnosis/pipeline/diagnose.hpp>
+#include <sectan/diagnosis/data/noise.hpp>
+#include <sectan/diagnosis/fit/evaluate.hpp>
+#include <sectan/diagnosis/model/simulate.hpp>
 
-#include <nlohmann/json.hpp>
-
-#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,16 +55,15 @@ inline void predict_holdout(const nominal_model& m, const trial_data& holdout, c
 
 } // namespace detail
 
-/// Replaces the held-out metrics of `d` (fitted on `data`) by predictions of `holdout`.
-[[nodiscard]] inline holdout_summary apply_holdout(diagnosis& d, const nominal_model& m, const trial_data& holdout,
-                                                   const diagnose_options& opt = {}) {
+/// The holdout trials' nominal prediction and noise; `fallback` is the noise used when none can
+/// be estimated on them (every window near a thrust change).
+[[nodiscard]] inline holdout_summary holdout_nominal(const nominal_model& m, const trial_data& holdout,
+                                                     const noise_estimate& fallback) {
     if (holdout.runs.empty()) throw sectan::input_error(holdout.source + ": no runs");
     holdout_summary s;
     s.source = holdout.source;
     s.samples = holdout.samples();
     for (const auto& r : holdout.runs) s.runs.push_back(r.label);
-
-    // Nominal prediction and the holdout trials' own noise.
     candidate_result nominal;
     nominal.usable = true;
     detail::predict_holdout(m, holdout, nominal);
@@ -84,45 +82,31 @@ inline void predict_holdout(const nominal_model& m, const trial_data& holdout, c
     }
     s.noise = estimate_noise(ts, res, skip);
     if (!(s.noise.sigma > 0)) s.noise = estimate_noise(ts, res);
-    if (!(s.noise.sigma > 0)) s.noise = d.noise;
+    if (!(s.noise.sigma > 0)) s.noise = fallback;
     s.nominal_rms = nominal.heldout_rms;
     s.nominal_gap = gap_of(s.nominal_rms, s.noise.sigma);
     s.nominal_run_rms = nominal.heldout_run_rms;
-
-    auto score = [&](candidate_result& c) {
-        if (!c.usable) return;
-        for (const auto& e : c.spec.effects)
-            if (auto why = e->skip_reason(holdout)) {
-                // Not evaluable on these trials (a channel they lack): ranked last, and said why.
-                c.usable = false;
-                c.heldout_rms = c.heldout_gap = INFINITY;
-                c.shrink = -INFINITY;
-                c.heldout_run_rms.clear();
-                const bool listed = std::any_of(d.skipped.begin(), d.skipped.end(),
-                                                [&](const skipped_effect& x) { return x.id == e->id(); });
-                if (!listed) d.skipped.push_back({e->id(), "not evaluable on the holdout file " + holdout.source + ": " + *why});
-                return;
-            }
-        detail::predict_holdout(m, holdout, c);
-        c.heldout_gap = gap_of(c.heldout_rms, s.noise.sigma);
-        c.shrink = s.nominal_gap > 0 ? 1 - c.heldout_gap / s.nominal_gap : 0.0;
-    };
-    for (auto& c : d.candidates) score(c);
-    for (auto& r : d.rejected_pairs) score(r.result);
-    std::stable_sort(d.candidates.begin(), d.candidates.end(), detail::better);
-    decide_verdict(d, opt, " (on the data file)");
     return s;
 }
 
-/// The `holdout` object of the report (null-free numbers only).
-[[nodiscard]] inline nlohmann::json to_json(const holdout_summary& s) {
-    auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
-    return {{"source", s.source},
-            {"runs", s.runs},
-            {"samples", s.samples},
-            {"noise_sigma", num(s.noise.sigma)},
-            {"nominal", {{"rms", num(s.nominal_rms)}, {"gap", num(s.nominal_gap)}, {"heldout_run_rms", s.nominal_run_rms}}},
-            {"method", "parameters fitted on the data file, frozen; each holdout run's initial speed fitted"}};
+/// Replaces the held-out metrics of `c` by its predictions of the holdout trials. An effect
+/// of `c` that cannot be evaluated there (a channel they lack) makes `c` unusable, ranked
+/// last; it is returned with the reason.
+inline std::optional<skipped_effect> score_on_holdout(candidate_result& c, const nominal_model& m,
+                                                      const trial_data& holdout, const holdout_summary& s) {
+    if (!c.usable) return {};
+    for (const auto& e : c.spec.effects)
+        if (auto why = e->skip_reason(holdout)) {
+            c.usable = false;
+            c.heldout_rms = c.heldout_gap = INFINITY;
+            c.shrink = -INFINITY;
+            c.heldout_run_rms.clear();
+            return skipped_effect{e->id(), "not evaluable on the holdout file " + holdout.source + ": " + *why};
+        }
+    detail::predict_holdout(m, holdout, c);
+    c.heldout_gap = gap_of(c.heldout_rms, s.noise.sigma);
+    c.shrink = s.nominal_gap > 0 ? 1 - c.heldout_gap / s.nominal_gap : 0.0;
+    return {};
 }
 
 } // namespace sectan::diagnosis

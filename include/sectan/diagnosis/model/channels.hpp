@@ -19,9 +19,10 @@
 // (diagnose_options::pair_anchors), which keeps the search affordable.
 #pragma once
 
+#include <sectan/diagnosis/data/columns.hpp>
 #include <sectan/diagnosis/model/effects.hpp>
-#include <sectan/diagnosis/model/simulate.hpp> // detail::value_of
 #include <sectan/error.hpp>
+#include <sectan/resistance.hpp> // sectan::detail::scalar_part
 
 #include <algorithm>
 #include <array>
@@ -129,15 +130,6 @@ inline bool is_name_char(char c) {
     return term;
 }
 
-/// The measured column `name` of a run (a channel, heading, wind or thrust), or nullptr.
-[[nodiscard]] inline const std::vector<double>* find_column(const run_data& run, const std::string& name) {
-    if (auto it = run.channels.find(name); it != run.channels.end()) return &it->second;
-    if (name == "heading" && !run.heading.empty()) return &run.heading;
-    if (name == "wind" && !run.wind.empty()) return &run.wind;
-    if (name == "thrust") return &run.thrust;
-    return nullptr;
-}
-
 namespace effects {
 
 /// The effect of one channel term: a force k*g on the thrust side.
@@ -209,7 +201,7 @@ public:
         T g(1.0);
         for (const auto& f : term_.factors) {
             if (!f.is_speed()) continue;
-            if (f.abs) g = g * (detail::value_of(u) < 0 ? -u : u);
+            if (f.abs) g = g * (sectan::detail::scalar_part(u) < 0 ? -u : u);
             else
                 for (int q = 0; q < f.power; ++q) g = g * u;
         }
@@ -307,21 +299,6 @@ struct channel_term_options {
     return o.channels;
 }
 
-/// True when the column takes one value on every sample of every run (e.g. a fixed rpm).
-[[nodiscard]] inline bool constant_column(const trial_data& data, const std::string& name) {
-    bool first = true;
-    double v0 = 0;
-    for (const auto& r : data.runs)
-        if (const auto* c = find_column(r, name))
-            for (double x : *c) {
-                if (first) {
-                    v0 = x;
-                    first = false;
-                } else if (x != v0) return false;
-            }
-    return true;
-}
-
 /// The candidate terms for `data`: singles x, x^2, x*|x| (x^2*speed^2), then products x*y. A
 /// constant channel gets only its single term (reported as skipped: it is constant_resistance
 /// again); its squares and products would merely rescale other candidates.
@@ -368,18 +345,6 @@ inline void add_channel_terms(effect_registry& registry, channel_term_options o 
     auto r = catalogue();
     add_channel_terms(r, std::move(o));
     return r;
-}
-
-/// Splits "a,b,c" (CLI lists); empty items are dropped.
-[[nodiscard]] inline std::vector<std::string> split_list(std::string_view s) {
-    std::vector<std::string> out;
-    std::size_t b = 0;
-    for (std::size_t i = 0; i <= s.size(); ++i)
-        if (i == s.size() || s[i] == ',') {
-            if (i > b) out.emplace_back(s.substr(b, i - b));
-            b = i + 1;
-        }
-    return out;
 }
 
 } // namespace sectan::diagnosis

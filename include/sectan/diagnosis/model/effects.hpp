@@ -3,17 +3,16 @@
 // An effect is one named change to the nominal model with named parameters. It may change the
 // model coefficients (mass, d, l, thrust gain, thrust delay, engine lag), add a force on the
 // thrust side that may depend on the simulated speed and the sample's channels, and add an
-// offset to the measured speed. The simulator (simulate.hpp) runs on double and on ceres::Jet,
+// offset to the measured speed. The simulator (simulate.hpp) runs on double and on `jet` (jet.hpp),
 // so each hook exists for both; `basic_effect<Derived>` writes both from one template.
 // New effects (issue 7's `force:...` channel terms) are added by registering objects or a
 // resolver for an id grammar; nothing here needs to change.
 #pragma once
 
 #include <sectan/diagnosis/data/csv.hpp>
+#include <sectan/diagnosis/model/jet.hpp>
 #include <sectan/diagnosis/model/model.hpp>
 #include <sectan/error.hpp>
-
-#include <ceres/jet.h>
 
 #include <cmath>
 #include <functional>
@@ -25,10 +24,6 @@
 #include <vector>
 
 namespace sectan::diagnosis {
-
-/// Jet width used for automatic differentiation (ceres::DynamicAutoDiffCostFunction stride).
-inline constexpr int jet_stride = 4;
-using jet = ceres::Jet<double, jet_stride>;
 
 /// Model coefficients an effect may adjust; they start at the nominal values.
 template <class T>

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <sectan/diagnosis/model/effects.hpp>
+#include <sectan/resistance.hpp> // sectan::detail::scalar_part
 
 #include <algorithm>
 #include <cmath>
@@ -16,16 +17,13 @@
 namespace sectan::diagnosis {
 
 namespace detail {
-inline double value_of(double x) { return x; }
-template <class J>
-double value_of(const J& x) requires requires { x.a; } { return x.a; }
 
 /// d*|u|^l*sign(u): resistance always opposes motion and stays finite near u = 0.
 template <class T>
 T signed_power(const T& u, const T& l) {
     using std::exp;
     using std::log;
-    const double v = value_of(u);
+    const double v = sectan::detail::scalar_part(u);
     if (v > 0) return exp(l * log(u));
     if (v < 0) return -exp(l * log(-u));
     return T(0);
@@ -36,9 +34,9 @@ template <class T>
 T signed_power_fixed(const T& u, double l) {
     using std::exp;
     using std::log;
-    if (l == 2.0) return u * (value_of(u) < 0 ? -u : u);
+    if (l == 2.0) return u * (sectan::detail::scalar_part(u) < 0 ? -u : u);
     if (l == 1.0) return u;
-    const double v = value_of(u);
+    const double v = sectan::detail::scalar_part(u);
     if (v > 0) return exp(l * log(u));
     if (v < 0) return -exp(l * log(-u));
     return T(0);
@@ -79,18 +77,18 @@ void simulate_run(const nominal_model& m, const std::vector<active_effect<T>>& a
     }
     const std::size_t n = run.size();
     const T inv_mass = T(1.0) / c.mass;
-    const double l_fixed = detail::value_of(c.l);
+    const double l_fixed = sectan::detail::scalar_part(c.l);
     auto accel = [&](const T& u, const T& thrust, std::size_t i) {
         T f = c.thrust_gain * thrust - c.d * (c.l_varies ? detail::signed_power(u, c.l) : detail::signed_power_fixed(u, l_fixed));
         for (const auto& a : forces) f += a.e->force(a.p, u, run, i);
         return f * inv_mass;
     };
-    const bool lag = c.has_lag && detail::value_of(c.lag) > 1e-9;
+    const bool lag = c.has_lag && sectan::detail::scalar_part(c.lag) > 1e-9;
     T u = u0;
     T z = T(run.thrust[0]); // effective thrust (engine lag state)
     // Delayed thrust: index of the sample whose (shifted) value is active at the current time.
     std::size_t jd = 0;
-    const double delay_v = c.has_delay ? detail::value_of(c.delay) : 0.0;
+    const double delay_v = c.has_delay ? sectan::detail::scalar_part(c.delay) : 0.0;
     auto emit = [&](std::size_t i) {
         T y = u;
         for (const auto& a : outputs) y += a.e->output(a.p, run, i);
@@ -105,7 +103,7 @@ void simulate_run(const nominal_model& m, const std::vector<active_effect<T>>& a
             double value;
             T piece_end = b;
             if (c.has_delay) {
-                while (jd + 1 < n && run.t[jd + 1] + delay_v <= detail::value_of(a) + 1e-12) ++jd;
+                while (jd + 1 < n && run.t[jd + 1] + delay_v <= sectan::detail::scalar_part(a) + 1e-12) ++jd;
                 value = run.thrust[jd];
                 if (jd + 1 < n && run.t[jd + 1] + delay_v < run.t[i + 1] - 1e-12) piece_end = run.t[jd + 1] + c.delay;
             } else {
@@ -134,7 +132,7 @@ void simulate_run(const nominal_model& m, const std::vector<active_effect<T>>& a
                     z = tc;
                 }
             }
-            if (!c.has_delay || detail::value_of(piece_end) >= run.t[i + 1] - 1e-12) break;
+            if (!c.has_delay || sectan::detail::scalar_part(piece_end) >= run.t[i + 1] - 1e-12) break;
             a = piece_end;
             ++jd;
         }

@@ -4,13 +4,12 @@
 // shaded; below it the extra force of the best model and the run's channels (normalised), so
 // spans can be related to the manoeuvre's phases. Then the resistance view (implied resistance
 // and its residual against speed, with the model curve), the candidate ranking table and the
-// verdict in words. Figures are gnuplot SVG (plots.hpp) pasted inline: no scripts, no external
-// files, so the page opens anywhere.
+// verdict in words. Figures are gnuplot SVG (gnuplot.hpp: rendering runs gnuplot) pasted inline:
+// no scripts, no external files, so the page opens anywhere.
 #pragma once
 
 #include <sectan/diagnosis/fit/ambiguity.hpp>
-#include <sectan/diagnosis/pipeline/diagnose.hpp>
-#include <sectan/diagnosis/fit/holdout.hpp>
+#include <sectan/diagnosis/pipeline/run.hpp>
 #include <sectan/diagnosis/report/gnuplot.hpp>
 
 #include <algorithm>
@@ -25,10 +24,7 @@ namespace sectan::diagnosis {
 
 struct html_options {
     std::string title = "sectan diagnosis";
-    std::size_t max_plot_points = 2000;      ///< per series; longer runs are thinned for drawing only
-    const ambiguity* ambiguous = nullptr;    ///< adds the ambiguity column
-    const holdout_summary* holdout = nullptr; ///< says the held-out numbers come from a holdout file
-    std::string heldout_method = "leave-one-run-out";
+    std::size_t max_plot_points = 2000; ///< per series; longer runs are thinned for drawing only
 };
 
 /// One speed bin of the implied resistance, for the figure.
@@ -39,7 +35,7 @@ struct implied_bin {
 };
 
 /// Implied resistance thrust_factor*mean(thrust) - mass*du/dt over centred windows (local
-/// linear slope of the measured speed), binned by speed. Unlike residual.hpp it averages the
+/// linear slope of the measured speed), binned by speed. Unlike fit/residual.hpp it averages the
 /// thrust over the window instead of skipping windows with thrust changes, so it also works
 /// with a measured (noisy) thrust; it is used for the figure when the resistance view is empty.
 [[nodiscard]] inline std::vector<implied_bin> implied_resistance(const nominal_model& m, const trial_data& data,
@@ -267,12 +263,19 @@ inline gnuplot_figure resistance_figure(const diagnosis& d, const trial_data& da
     return f;
 }
 
-inline std::string verdict_words(const diagnosis& d, const html_options& o) {
+/// "leave-one-run-out" or "holdout file PATH".
+inline std::string heldout_words(const diagnosis_result& r) {
+    return r.holdout ? "holdout file " + r.holdout->source : r.heldout_method();
+}
+
+inline std::string verdict_words(const diagnosis_result& r) {
     std::ostringstream w;
+    const auto& d = r.findings;
     const auto& v = d.verdict;
+    const std::string method = heldout_words(r);
     std::size_t flagged = 0;
     for (const auto& s : d.spans) flagged += s.last - s.first + 1;
-    if (v.status == "none") {
+    if (v.status == verdict_status::none) {
         w << "<p><b>No significant gap.</b> The measured speed stays within the noise threshold of the nominal "
              "envelope on every run (noise sigma "
           << fmt("%.3g", d.noise.sigma) << " m/s).</p>";
@@ -292,14 +295,15 @@ inline std::string verdict_words(const diagnosis& d, const html_options& o) {
     for (std::size_t q = 0; q < keys.size(); ++q)
         params += (params.empty() ? "" : ", ") + html_escape(keys[q]) + " = " + fmt("%.4g", b.params[q]) + " &plusmn; " +
                   fmt("%.2g", b.stderr_params[q]);
-    if (v.status == "explained")
+    if (v.status == verdict_status::explained)
         w << "<p><b>Explained</b> by <code>" << html_escape(join_ids(b.spec.ids())) << "</code> (" << params
-          << "): it removes <b>" << fmt("%.0f", 100 * b.shrink) << "%</b> of the held-out gap (" << html_escape(o.heldout_method)
+          << "): it removes <b>" << fmt("%.0f", 100 * b.shrink) << "%</b> of the held-out gap (" << html_escape(method)
           << ").</p>";
     else
         w << "<p><b>Unexplained:</b> the best candidate, <code>" << html_escape(join_ids(b.spec.ids())) << "</code> ("
           << params << "), removes only " << fmt("%.0f", 100 * b.shrink) << "% of the held-out gap ("
-          << html_escape(o.heldout_method) << "); at least 50% is needed.</p>";
+          << html_escape(method) << "); at least " << fmt("%.0f", 100 * r.options.explained_fraction)
+          << "% is needed.</p>";
     if (!v.ambiguous_with.empty()) {
         w << "<p><b>Ambiguous:</b> the data cannot tell it apart from ";
         for (std::size_t i = 0; i < v.ambiguous_with.size(); ++i)
@@ -312,10 +316,12 @@ inline std::string verdict_words(const diagnosis& d, const html_options& o) {
 
 } // namespace detail
 
-/// The whole page.
-[[nodiscard]] inline std::string html_report(const diagnosis& d, const trial_data& data, const html_options& o = {}) {
+/// The whole page (runs gnuplot once per figure: see render_svg).
+[[nodiscard]] inline std::string html_report(const diagnosis_result& r, const html_options& o = {}) {
     using detail::fmt;
     using detail::html_escape;
+    const auto& d = r.findings;
+    const auto& data = r.data;
     std::ostringstream h;
     h << "<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'><title>" << html_escape(o.title)
       << "</title>\n<style>body{font-family:Helvetica,Arial,sans-serif;max-width:1060px;margin:1.5em auto;color:#222;"
@@ -327,12 +333,12 @@ inline std::string verdict_words(const diagnosis& d, const html_options& o) {
     h << "<h1>" << html_escape(o.title) << "</h1>\n<p class='small'>data " << html_escape(d.source) << ": " << d.runs
       << " run(s), " << d.samples << " samples; nominal model mass " << fmt("%.6g", d.model.mass) << " kg, d "
       << fmt("%.6g", d.model.d) << ", l " << fmt("%.4g", d.model.l) << ", thrust factor "
-      << fmt("%.4g", d.model.thrust_factor) << ". Held-out scoring: " << html_escape(o.heldout_method);
-    if (o.holdout)
-        h << " (" << o.holdout->runs.size() << " run(s) of " << html_escape(o.holdout->source) << ", noise sigma "
-          << fmt("%.3g", o.holdout->noise.sigma) << " m/s, nominal gap " << fmt("%.4g", o.holdout->nominal_gap) << " m/s)";
+      << fmt("%.4g", d.model.thrust_factor) << ". Held-out scoring: " << html_escape(detail::heldout_words(r));
+    if (r.holdout)
+        h << " (" << r.holdout->runs.size() << " run(s) of " << html_escape(r.holdout->source) << ", noise sigma "
+          << fmt("%.3g", r.holdout->noise.sigma) << " m/s, nominal gap " << fmt("%.4g", r.holdout->nominal_gap) << " m/s)";
     h << ".</p>\n";
-    h << "<h2>Verdict: " << html_escape(d.verdict.status) << "</h2>\n<div class='verdict'>" << detail::verdict_words(d, o)
+    h << "<h2>Verdict: " << html_escape(to_string(d.verdict.status)) << "</h2>\n<div class='verdict'>" << detail::verdict_words(r)
       << "</div>\n";
 
     h << "<h2>Runs</h2>\n";
@@ -360,9 +366,7 @@ inline std::string verdict_words(const diagnosis& d, const html_options& o) {
 
     h << "<h2>Candidates (best first)</h2>\n<table><tr><th>#</th><th class='l'>effects</th><th class='l'>parameters "
          "(&plusmn; stderr)</th><th>held-out RMS (m/s)</th><th>held-out gap (m/s)</th><th>shrink</th><th>&Delta;BIC</th>"
-         "<th class='l'>per-run held-out RMS</th>";
-    if (o.ambiguous) h << "<th class='l'>ambiguous with</th>";
-    h << "</tr>\n";
+         "<th class='l'>per-run held-out RMS</th><th class='l'>ambiguous with</th></tr>\n";
     for (std::size_t i = 0; i < d.candidates.size(); ++i) {
         const auto& c = d.candidates[i];
         std::string params, runs;
@@ -375,14 +379,11 @@ inline std::string verdict_words(const diagnosis& d, const html_options& o) {
           << html_escape(detail::join_ids(c.spec.ids())) << "</code></td><td class='l'>" << params << "</td><td>"
           << fmt("%.4f", c.heldout_rms) << "</td><td>" << fmt("%.4f", c.heldout_gap) << "</td><td>" << fmt("%.3f", c.shrink)
           << "</td><td>" << fmt("%.1f", c.delta_bic) << "</td><td class='l'>" << runs << "</td>";
-        if (o.ambiguous) {
-            std::string w;
-            if (i < o.ambiguous->with.size())
-                for (std::size_t j : o.ambiguous->with[i])
-                    w += (w.empty() ? "" : "<br>") + html_escape(detail::join_ids(d.candidates[j].spec.ids()));
-            h << "<td class='l'>" << w << "</td>";
-        }
-        h << "</tr>\n";
+        std::string w;
+        if (i < r.ambiguous.with.size())
+            for (std::size_t j : r.ambiguous.with[i])
+                w += (w.empty() ? "" : "<br>") + html_escape(detail::join_ids(d.candidates[j].spec.ids()));
+        h << "<td class='l'>" << w << "</td></tr>\n";
     }
     h << "</table>\n";
     if (!d.skipped.empty()) {
@@ -398,9 +399,9 @@ inline std::string verdict_words(const diagnosis& d, const html_options& o) {
     return h.str();
 }
 
-inline void write_html_report(const std::string& path, const diagnosis& d, const trial_data& data,
-                              const html_options& o = {}) {
-    const std::string page = html_report(d, data, o);
+/// Writes html_report(r, o) to `path`, or throws input_error naming the path.
+inline void write_html_report(const std::string& path, const diagnosis_result& r, const html_options& o = {}) {
+    const std::string page = html_report(r, o);
     std::ofstream f(path, std::ios::binary);
     if (!f) throw sectan::input_error(path + ": cannot open for writing");
     f << page;

@@ -1,14 +1,14 @@
-// sectan::diagnosis: the report (pinned JSON schema "sectan.diagnosis/1") and the human summary.
+// sectan::diagnosis: the JSON report (pinned schema "sectan.diagnosis/1"), made from a
+// run_diagnosis() result; to_json(diagnosis) gives the part the leave-one-run-out stage knows.
 #pragma once
 
-#include <sectan/diagnosis/pipeline/diagnose.hpp>
+#include <sectan/diagnosis/pipeline/run.hpp>
+#include <sectan/error.hpp>
 
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <cstdio>
 #include <fstream>
-#include <ostream>
 #include <string>
 
 namespace sectan::diagnosis {
@@ -39,7 +39,8 @@ inline nlohmann::json candidate_json(const candidate_result& c) {
 }
 } // namespace detail
 
-[[nodiscard]] inline nlohmann::json to_json(const diagnosis& d) {
+/// The report of the leave-one-run-out stage; `opt` are the settings it ran with (quoted).
+[[nodiscard]] inline nlohmann::json to_json(const diagnosis& d, const diagnose_options& opt = {}) {
     using detail::number;
     nlohmann::json j;
     j["schema"] = "sectan.diagnosis/1";
@@ -55,7 +56,8 @@ inline nlohmann::json candidate_json(const candidate_result& c) {
     j["envelope_width_tol"] = number(d.width_tol);
     j["nominal"] = {{"rms", number(d.nominal_rms)}, {"gap", number(d.nominal_gap)},
                     {"u0", d.nominal.u0}, {"heldout_run_rms", d.nominal.heldout_run_rms}};
-    j["span_threshold"] = "|moving mean of the gap outside the envelope| > 5 standard deviations of that mean (AR(1) noise)";
+    j["span_threshold"] = sectan::detail::message("|moving mean of the gap outside the envelope| > ", opt.spans.z,
+                                                  " standard deviations of that mean (AR(1) noise)");
     j["spans"] = nlohmann::json::array();
     for (const auto& s : d.spans)
         j["spans"].push_back({{"run", s.run}, {"t_start", s.t_start}, {"t_end", s.t_end},
@@ -84,78 +86,52 @@ inline nlohmann::json candidate_json(const candidate_result& c) {
     j["skipped"] = nlohmann::json::array();
     for (const auto& s : d.skipped) j["skipped"].push_back({{"id", s.id}, {"reason", s.reason}});
     const auto& v = d.verdict;
-    j["verdict"] = {{"status", v.status}, {"effects", v.effects}, {"params", v.params},
+    j["verdict"] = {{"status", to_string(v.status)}, {"effects", v.effects}, {"params", v.params},
                     {"shrink", number(v.shrink)}, {"ambiguous_with", v.ambiguous_with}, {"residual_spans", v.residual_spans},
                     {"reason", v.reason}};
     return j;
 }
 
-inline void write_report(const diagnosis& d, const std::string& path) {
-    std::ofstream f(path);
-    if (!f) throw sectan::input_error(path + ": cannot open for writing");
-    f << to_json(d).dump(2) << '\n';
+/// The `holdout` object of the report (null-free numbers only).
+[[nodiscard]] inline nlohmann::json to_json(const holdout_summary& s) {
+    using detail::number;
+    return {{"source", s.source},
+            {"runs", s.runs},
+            {"samples", s.samples},
+            {"noise_sigma", number(s.noise.sigma)},
+            {"nominal", {{"rms", number(s.nominal_rms)}, {"gap", number(s.nominal_gap)}, {"heldout_run_rms", s.nominal_run_rms}}},
+            {"method", "parameters fitted on the data file, frozen; each holdout run's initial speed fitted"}};
 }
 
-/// The human summary: verdict, spans, resistance band, ranking table.
-inline void print_summary(const diagnosis& d, std::ostream& out) {
-    char buf[256];
-    const auto& v = d.verdict;
-    out << "verdict: " << v.status;
-    if (!v.effects.empty()) {
-        out << " by";
-        for (const auto& e : v.effects) out << ' ' << e;
-        for (const auto& [k, x] : v.params) {
-            std::snprintf(buf, sizeof buf, " %s=%.4g", k.c_str(), x);
-            out << buf;
-        }
-        std::snprintf(buf, sizeof buf, " (held-out shrink %.2f)", v.shrink);
-        out << buf;
+/// The whole report: the stage's fields, the ambiguity per candidate and its rule, the
+/// held-out method and, with a holdout file, its summary.
+[[nodiscard]] inline nlohmann::json to_json(const diagnosis_result& r) {
+    const auto& d = r.findings;
+    const auto& a = r.ambiguous;
+    const auto& o = r.options.ambiguity;
+    auto report = to_json(d, r.options);
+    auto& cs = report["candidates"];
+    for (std::size_t i = 0; i < cs.size() && i < d.candidates.size(); ++i) {
+        nlohmann::json w = nlohmann::json::array();
+        if (i < a.with.size())
+            for (std::size_t j : a.with[i]) w.push_back(d.candidates[j].spec.ids());
+        cs[i]["ambiguous_with"] = w;
+        const double c = i < a.correlation_with_best.size() ? a.correlation_with_best[i] : NAN;
+        cs[i]["force_correlation_with_best"] = detail::number(c);
     }
-    out << "\n  " << v.reason << '\n';
-    for (const auto& a : v.ambiguous_with) {
-        out << "  ambiguous with:";
-        for (const auto& e : a) out << ' ' << e;
-        out << '\n';
-    }
-    std::snprintf(buf, sizeof buf, "noise sigma %.4g m/s (white %.3g, AR(1) %.3g with phi %.2f); nominal held-out rms %.4g, gap %.4g m/s\n",
-                  d.noise.sigma, d.noise.sigma_white, d.noise.sigma_ar, d.noise.phi, d.nominal_rms, d.nominal_gap);
-    out << buf;
-    out << "spans (" << d.spans.size() << "):\n";
-    std::size_t shown = 0;
-    for (const auto& s : d.spans) {
-        if (++shown > 20) {
-            out << "  ... " << d.spans.size() - 20 << " more in the report\n";
-            break;
-        }
-        std::snprintf(buf, sizeof buf, "  run %-6s t %8.1f..%-8.1f speed %5.2f..%-5.2f %-12s mean %+.3f max %+.3f m/s\n",
-                      s.run.c_str(), s.t_start, s.t_end, s.speed_min, s.speed_max, s.phase.c_str(), s.mean_gap,
-                      s.max_gap);
-        out << buf;
-    }
-    if (d.resistance.departs) {
-        std::snprintf(buf, sizeof buf, "resistance departs in %.2f..%.2f m/s: up to %+.4g N (%+.1f%%)\n",
-                      d.resistance.band_lo, d.resistance.band_hi, d.resistance.max_force, 100 * d.resistance.max_relative);
-        out << buf;
-    } else
-        out << "resistance: no significant departure in any speed bin\n";
-    out << "candidates (best first):\n";
-    std::snprintf(buf, sizeof buf, "  %-36s %10s %10s %7s %10s  params\n", "effects", "ho_rms", "ho_gap", "shrink", "dBIC");
-    out << buf;
-    for (const auto& c : d.candidates) {
-        std::string ids;
-        for (const auto& e : c.spec.ids()) ids += (ids.empty() ? "" : "+") + e;
-        std::snprintf(buf, sizeof buf, "  %-36s %10.4g %10.4g %7.3f %10.1f ", ids.c_str(), c.heldout_rms, c.heldout_gap,
-                      c.shrink, c.delta_bic);
-        out << buf;
-        const auto keys = c.spec.keys();
-        for (std::size_t q = 0; q < keys.size() && q < c.params.size(); ++q) {
-            std::snprintf(buf, sizeof buf, " %s=%.4g+-%.2g", keys[q].c_str(), c.params[q], c.stderr_params[q]);
-            out << buf;
-        }
-        out << '\n';
-    }
-    for (const auto& s : d.skipped) out << "  skipped " << s.id << ": " << s.reason << '\n';
-    if (!d.rejected_pairs.empty()) out << "  " << d.rejected_pairs.size() << " pairs tried and not reported (see report)\n";
+    report["ambiguity_rule"] = {{"gap_tolerance", o.gap_tolerance}, {"min_correlation", o.min_correlation},
+                                {"rule", "held-out gaps within gap_tolerance (relative) and extra-force histories "
+                                         "correlated >= min_correlation"}};
+    report["heldout_method"] = r.heldout_method();
+    if (r.holdout) report["holdout"] = to_json(*r.holdout);
+    return report;
+}
+
+/// Writes to_json(r) to `path` (indented), or throws input_error naming the path.
+inline void write_report(const diagnosis_result& r, const std::string& path) {
+    std::ofstream f(path);
+    if (!f) throw sectan::input_error(path + ": cannot open for writing");
+    f << to_json(r).dump(2) << '\n';
 }
 
 } // namespace sectan::diagnosis

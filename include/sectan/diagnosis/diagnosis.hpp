@@ -1,0 +1,16 @@
+// sectan::diagnosis, all of it but the test-data generator (testing/synth.hpp): the pipeline
+// run_diagnosis() and its reports. Layers, each including only those before it:
+//   data/      trial CSV, named columns, noise estimate
+//   model/     nominal model, effects and channel terms, simulation, nominal envelope
+//   fit/       Ceres fits, scoring, gap spans, resistance view, hold-out, ambiguity
+//   pipeline/  options, diagnose() (leave-one-run-out stage), verdict, run_diagnosis()
+//   report/    JSON, summary, HTML (gnuplot figures)
+#pragma once
+
+#include <sectan/diagnosis/data/csv.hpp>
+#include <sectan/diagnosis/model/channels.hpp>
+#include <sectan/diagnosis/model/model.hpp>
+#include <sectan/diagnosis/pipeline/run.hpp>
+#include <sectan/diagnosis/report/html.hpp>
+#include <sectan/diagnosis/report/json.hpp>
+#include <sectan/diagnosis/report/summary.hpp>

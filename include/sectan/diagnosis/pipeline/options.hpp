@@ -1,0 +1,43 @@
+// sectan::diagnosis: the pipeline's settings. Every threshold the verdict and the reports quote
+// is a member here, so the prose ("half of the held-out gap", "at least 50%") follows it.
+#pragma once
+
+#include <sectan/diagnosis/data/csv.hpp>
+#include <sectan/diagnosis/fit/ambiguity.hpp>
+#include <sectan/diagnosis/fit/spans.hpp>
+#include <sectan/diagnosis/model/effects.hpp>
+
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace sectan::diagnosis {
+
+/// Settings of the leave-one-run-out diagnosis (diagnose()) and of its verdict.
+struct diagnose_options {
+    std::vector<std::string> effects; ///< ids to try; empty: the registry's defaults
+    unsigned jobs = 1;
+    std::function<void(std::size_t done, std::size_t total)> progress;
+    span_settings spans;
+    double explained_fraction = 0.5;  ///< held-out gap share the best candidate must remove for "explained"
+    bool pairs = true;
+    std::size_t pair_anchors = 2;     ///< pairs: each of the best singles with every other effect
+    double pair_trigger_shrink = 0.9; ///< try pairs when the best single shrinks less
+    double pair_gap_ratio = 0.5;      ///< a pair's held-out gap at most this times the best single's...
+    double pair_delta_bic = 10;       ///< ...its BIC lower by this much...
+    double pair_param_z = 2;          ///< ...and every parameter beyond this many standard errors
+    double ambiguity_chi2 = 10;       ///< held-out RSS difference (in noise units) for "ambiguous"
+    ambiguity_options ambiguity;      ///< the force-history rule (run_diagnosis only)
+};
+
+/// Settings of run_diagnosis(): the above plus what to try and where to validate.
+struct diagnosis_options : diagnose_options {
+    effect_registry registry = catalogue();
+    /// Trials to validate on: candidates are fitted on the data and scored on these runs
+    /// (`--holdout`); empty: leave-one-run-out.
+    std::optional<trial_data> holdout;
+};
+
+} // namespace sectan::diagnosis

@@ -1,0 +1,70 @@
+// sectan::diagnosis: the one pipeline call.
+//
+//   sectan::diagnosis::diagnosis_options o;           // thresholds, registry, jobs, holdout
+//   const auto r = sectan::diagnosis::run_diagnosis(model, data, o);
+//   r.verdict().status;                               // verdict_status::explained, ...
+//
+// Steps, in order, each done once: the leave-one-run-out diagnosis (diagnose.hpp); when
+// o.holdout is set, every candidate is rescored on the holdout trials and ranked again; the
+// ambiguity search (fit/ambiguity.hpp) on the final ranking; the verdict (verdict.hpp). The
+// result is built at the end and never changed: the reports (report/) only read it.
+#pragma once
+
+#include <sectan/diagnosis/fit/ambiguity.hpp>
+#include <sectan/diagnosis/fit/holdout.hpp>
+#include <sectan/diagnosis/pipeline/diagnose.hpp>
+#include <sectan/diagnosis/pipeline/options.hpp>
+#include <sectan/diagnosis/pipeline/verdict.hpp>
+
+#include <algorithm>
+#include <optional>
+#include <string>
+#include <utility>
+
+namespace sectan::diagnosis {
+
+/// What run_diagnosis() found. Every member is const: the result cannot be patched after the
+/// call (no assignment either); copy what you want to change.
+struct diagnosis_result {
+    const diagnosis findings;                     ///< spans, noise, ranked candidates, the final verdict
+    const std::optional<holdout_summary> holdout; ///< set when the candidates were scored on a holdout file
+    const ambiguity ambiguous;                    ///< per candidate of findings.candidates
+    const diagnose_options options;               ///< the thresholds used (quoted by the reports)
+    const trial_data data;                        ///< the data file's trials (drawn by the HTML report)
+
+    [[nodiscard]] const diagnosis_verdict& verdict() const { return findings.verdict; }
+    /// "holdout file" or "leave-one-run-out" (the report's `heldout_method`).
+    [[nodiscard]] std::string heldout_method() const { return holdout ? "holdout file" : "leave-one-run-out"; }
+};
+
+namespace detail {
+
+/// Hold-out step: rescores every candidate (and rejected pair) on `holdout`, ranks again; an
+/// effect not evaluable there joins d.skipped (once).
+inline holdout_summary holdout_step(diagnosis& d, const nominal_model& m, const trial_data& holdout) {
+    auto s = holdout_nominal(m, holdout, d.noise);
+    auto score = [&](candidate_result& c) {
+        const auto sk = score_on_holdout(c, m, holdout, s);
+        if (sk && std::none_of(d.skipped.begin(), d.skipped.end(), [&](const skipped_effect& x) { return x.id == sk->id; }))
+            d.skipped.push_back(*sk);
+    };
+    for (auto& c : d.candidates) score(c);
+    for (auto& r : d.rejected_pairs) score(r.result);
+    std::stable_sort(d.candidates.begin(), d.candidates.end(), better);
+    return s;
+}
+
+} // namespace detail
+
+/// Fit, hold-out (or leave-one-run-out) validation, ambiguity and verdict of `data` against `m`.
+[[nodiscard]] inline diagnosis_result run_diagnosis(const nominal_model& m, const trial_data& data,
+                                                    const diagnosis_options& o = {}) {
+    auto d = detail::rank_candidates(m, data, o.registry, o);
+    std::optional<holdout_summary> hs;
+    if (o.holdout) hs = detail::holdout_step(d, m, *o.holdout);
+    auto amb = find_ambiguity(d.candidates, m, data, o.ambiguity);
+    d.verdict = with_ambiguity(decide_verdict(d, o, hs ? " (on the data file)" : ""), d.candidates, amb);
+    return {std::move(d), std::move(hs), std::move(amb), static_cast<const diagnose_options&>(o), data};
+}
+
+} // namespace sectan::diagnosis
