@@ -1,7 +1,7 @@
 // sectan::diagnosis: the truth generator for blind tests.
 //
 // Writes trial data from a "true" ship that differs from the nominal model by effects the
-// diagnosis is not told: catalogue effects (written here independently of effects.hpp, so a bug
+// diagnosis is not told: catalogue effects (written here independently of model/effects.hpp, so a bug
 // there cannot cancel out) and out-of-catalogue ones (a resistance hump around one speed, a
 // periodic force, a resistance that differs from run to run). Engine-order schedules,
 // reciprocal headings, a wind with gusts, white and AR(1) (Ornstein-Uhlenbeck) noise, irregular
