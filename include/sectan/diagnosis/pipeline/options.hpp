@@ -1,5 +1,6 @@
-// sectan::diagnosis: the pipeline's settings. Every threshold the verdict and the reports quote
-// is a member here, so the prose ("half of the held-out gap", "at least 50%") follows it.
+// sectan::diagnosis: the pipeline's settings. The thresholds of the verdict, the pair rule and
+// the spans are members here, and the texts quoting them ("half of the held-out gap", "at least
+// 50% is needed", "< 2 stderr", span_threshold) are made from these values.
 #pragma once
 
 #include <sectan/diagnosis/data/csv.hpp>
