@@ -51,7 +51,7 @@ namespace detail {
 
 [[noreturn]] inline void csv_fail(const std::string& file, std::size_t line, std::size_t column,
                                   const std::string& what) {
-    throw sectan::input_error(sectan::detail::message(file, ":", line, ":", column, ": ", what));
+    throw sectan::input_error(sectan::message(file, ":", line, ":", column, ": ", what));
 }
 
 inline std::string trim(std::string_view s) {
@@ -154,7 +154,7 @@ inline bool parse_number(const std::string& cell, double& out) {
         const auto cells = detail::split_cells(line, starts);
         if (cells.size() != header.size())
             csv_fail(source, line_no, starts.back(),
-                     sectan::detail::message("expected ", header.size(), " cells, found ", cells.size()));
+                     sectan::message("expected ", header.size(), " cells, found ", cells.size()));
         for (std::size_t c = 0; c < cells.size(); ++c) {
             if (int(c) == c_run) {
                 if (cells[c].empty()) csv_fail(source, line_no, starts[c], "empty run label");
@@ -178,7 +178,7 @@ inline bool parse_number(const std::string& cell, double& out) {
         const double t = values[std::size_t(c_t)];
         if (!r.t.empty() && t <= r.t.back())
             csv_fail(source, line_no, starts[std::size_t(c_t)],
-                     sectan::detail::message(t == r.t.back() ? "duplicate timestamp t = " : "t = ", t,
+                     sectan::message(t == r.t.back() ? "duplicate timestamp t = " : "t = ", t,
                                              t == r.t.back() ? "" : " is not increasing", " in run '",
                                              label, "' (previous sample on line ",
                                              last_line[it->second], ")"));
@@ -194,7 +194,7 @@ inline bool parse_number(const std::string& cell, double& out) {
     for (std::size_t k = 0; k < data.runs.size(); ++k)
         if (data.runs[k].size() < min_run_samples)
             csv_fail(source, last_line[k], 1,
-                     sectan::detail::message("run '", data.runs[k].label, "' has ", data.runs[k].size(),
+                     sectan::message("run '", data.runs[k].label, "' has ", data.runs[k].size(),
                                              " samples; at least ", min_run_samples, " are needed"));
     return data;
 }

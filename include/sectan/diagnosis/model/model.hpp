@@ -38,14 +38,14 @@ struct nominal_model {
     m.l = field("l");
     m.thrust_factor = field("thrust_factor");
     if (m.mass <= 0)
-        throw sectan::input_error(sectan::detail::message(source, ": mass = ", m.mass, " must be positive"));
+        throw sectan::input_error(sectan::message(source, ": mass = ", m.mass, " must be positive"));
     if (m.d <= 0)
-        throw sectan::input_error(sectan::detail::message(source, ": d = ", m.d, " must be positive"));
+        throw sectan::input_error(sectan::message(source, ": d = ", m.d, " must be positive"));
     if (m.l <= 0)
-        throw sectan::input_error(sectan::detail::message(source, ": l = ", m.l, " must be positive"));
+        throw sectan::input_error(sectan::message(source, ": l = ", m.l, " must be positive"));
     if (m.thrust_factor <= 0)
         throw sectan::input_error(
-            sectan::detail::message(source, ": thrust_factor = ", m.thrust_factor, " must be positive"));
+            sectan::message(source, ": thrust_factor = ", m.thrust_factor, " must be positive"));
     return m;
 }
 

@@ -19,9 +19,10 @@
 // (diagnose_options::pair_anchors), which keeps the search affordable.
 #pragma once
 
-#include <sectan/diagnosis/effects.hpp>
-#include <sectan/diagnosis/simulate.hpp> // detail::value_of
+#include <sectan/diagnosis/data/columns.hpp>
+#include <sectan/diagnosis/model/effects.hpp>
 #include <sectan/error.hpp>
+#include <sectan/numeric/scalar.hpp>
 
 #include <algorithm>
 #include <array>
@@ -73,7 +74,7 @@ inline bool is_name_char(char c) {
 }
 
 [[noreturn]] inline void term_fail(std::string_view id, std::size_t pos, const std::string& what) {
-    throw sectan::input_error(sectan::detail::message("effect id '", id, "', column ", pos + 1, ": ", what,
+    throw sectan::input_error(sectan::message("effect id '", id, "', column ", pos + 1, ": ", what,
                                                       " (grammar: force:<factor>*<factor>..., a factor being "
                                                       "name, name^N or |name|)"));
 }
@@ -114,28 +115,19 @@ inline bool is_name_char(char c) {
                 if (p == b) detail::term_fail(id, b, "expected an integer exponent after '^'");
                 const int n = p - b > 2 ? 99 : std::stoi(std::string(id.substr(b, p - b)));
                 if (n < 1 || n > channel_term_max_power)
-                    detail::term_fail(id, b, sectan::detail::message("exponent ", std::string(id.substr(b, p - b)),
+                    detail::term_fail(id, b, sectan::message("exponent ", std::string(id.substr(b, p - b)),
                                                                      " outside 1..", channel_term_max_power));
                 f.power = n;
             }
         }
         term.factors.push_back(std::move(f));
         if (term.factors.size() > channel_term_max_factors)
-            detail::term_fail(id, p, sectan::detail::message("more than ", channel_term_max_factors, " factors"));
+            detail::term_fail(id, p, sectan::message("more than ", channel_term_max_factors, " factors"));
         if (p == id.size()) break;
         if (id[p] != '*') detail::term_fail(id, p, "expected '*' or the end, found '" + std::string(1, id[p]) + "'");
         ++p;
     }
     return term;
-}
-
-/// The measured column `name` of a run (a channel, heading, wind or thrust), or nullptr.
-[[nodiscard]] inline const std::vector<double>* find_column(const run_data& run, const std::string& name) {
-    if (auto it = run.channels.find(name); it != run.channels.end()) return &it->second;
-    if (name == "heading" && !run.heading.empty()) return &run.heading;
-    if (name == "wind" && !run.wind.empty()) return &run.wind;
-    if (name == "thrust") return &run.thrust;
-    return nullptr;
 }
 
 namespace effects {
@@ -177,7 +169,7 @@ public:
                 hi = std::max(hi, g);
             }
         if (!(hi - lo > 1e-9 * std::max({std::abs(lo), std::abs(hi), 1e-300})))
-            return sectan::detail::message("g = ", id_.substr(channel_term_prefix.size()),
+            return sectan::message("g = ", id_.substr(channel_term_prefix.size()),
                                            " is constant on the data (", lo,
                                            "): indistinguishable from constant_resistance");
         return {};
@@ -209,7 +201,7 @@ public:
         T g(1.0);
         for (const auto& f : term_.factors) {
             if (!f.is_speed()) continue;
-            if (f.abs) g = g * (detail::value_of(u) < 0 ? -u : u);
+            if (f.abs) g = g * (sectan::numeric::scalar_part(u) < 0 ? -u : u);
             else
                 for (int q = 0; q < f.power; ++q) g = g * u;
         }
@@ -307,21 +299,6 @@ struct channel_term_options {
     return o.channels;
 }
 
-/// True when the column takes one value on every sample of every run (e.g. a fixed rpm).
-[[nodiscard]] inline bool constant_column(const trial_data& data, const std::string& name) {
-    bool first = true;
-    double v0 = 0;
-    for (const auto& r : data.runs)
-        if (const auto* c = find_column(r, name))
-            for (double x : *c) {
-                if (first) {
-                    v0 = x;
-                    first = false;
-                } else if (x != v0) return false;
-            }
-    return true;
-}
-
 /// The candidate terms for `data`: singles x, x^2, x*|x| (x^2*speed^2), then products x*y. A
 /// constant channel gets only its single term (reported as skipped: it is constant_resistance
 /// again); its squares and products would merely rescale other candidates.
@@ -368,18 +345,6 @@ inline void add_channel_terms(effect_registry& registry, channel_term_options o 
     auto r = catalogue();
     add_channel_terms(r, std::move(o));
     return r;
-}
-
-/// Splits "a,b,c" (CLI lists); empty items are dropped.
-[[nodiscard]] inline std::vector<std::string> split_list(std::string_view s) {
-    std::vector<std::string> out;
-    std::size_t b = 0;
-    for (std::size_t i = 0; i <= s.size(); ++i)
-        if (i == s.size() || s[i] == ',') {
-            if (i > b) out.emplace_back(s.substr(b, i - b));
-            b = i + 1;
-        }
-    return out;
 }
 
 } // namespace sectan::diagnosis
