@@ -1,5 +1,6 @@
 // sectan::detail: every check of user input the front ends (solve, stepper, fleet) make, in one
-// place, each naming the parameter and its value.
+// place, each naming the parameter and its value. The checks that run per step are an inline
+// test and an out-of-line throw (cold: it builds a message), so a step pays two compares.
 #pragma once
 
 #include <sectan/error.hpp>
@@ -12,8 +13,13 @@
 namespace sectan::detail {
 
 template <class T, class Name>
-void require_finite_arg(T v, const Name& name) {
-    if (!is_finite(v)) throw invalid_argument(message(name, " = ", v, " must be finite"));
+[[noreturn, gnu::noinline, gnu::cold]] void throw_not_finite(T v, const Name& name) {
+    throw invalid_argument(message(name, " = ", v, " must be finite"));
+}
+template <class T, class Name>
+inline void require_finite_arg(T v, const Name& name) {
+    if (!is_finite(v)) [[unlikely]]
+        throw_not_finite(v, name);
 }
 
 /// A start value (y0, a ship's y0(i), a bound after a change of resistance): finite, and where
@@ -34,8 +40,13 @@ void require_time_span(T t0, T t_end) {
 }
 
 template <class T>
-void require_step(T dt) {
-    if (!(dt > T(0)) || !is_finite(dt)) throw invalid_argument(message("dt = ", dt, " must be finite and > 0"));
+[[noreturn, gnu::noinline, gnu::cold]] void throw_bad_step(T dt) {
+    throw invalid_argument(message("dt = ", dt, " must be finite and > 0"));
+}
+template <class T>
+inline void require_step(T dt) {
+    if (!(dt > T(0)) || !is_finite(dt)) [[unlikely]]
+        throw_bad_step(dt);
 }
 
 inline void validate_options(const options& o) {
