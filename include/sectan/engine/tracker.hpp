@@ -14,9 +14,8 @@
 #include <sectan/numeric/rounding.hpp>
 #include <sectan/segment.hpp>
 
-#include <array>
 #include <cmath>
-#include <optional>
+#include <utility>
 #include <vector>
 
 namespace sectan::detail {
@@ -31,12 +30,12 @@ template <class T, class R>
 class tracker {
 public:
     tracker() = default;
-    tracker(partition<T, R>& part, bound side, T t0, T y0, int cell) : part_(&part), side_(side), t_(t0), y_(y0), cell_(cell) {}
+    tracker(partition<T, R>& part, bound side, T t0, T y0, int cell) : part_(&part), side_(side), t_(t0), y_(y0) { line_.cell = cell; }
 
     [[nodiscard]] T time() const noexcept { return t_; }
     [[nodiscard]] T value() const noexcept { return y_; }
-    [[nodiscard]] int cell_index() const noexcept { return cell_; }
-    [[nodiscard]] bool holding() const noexcept { return holding_; }
+    [[nodiscard]] int cell_index() const noexcept { return line_.cell; }
+    [[nodiscard]] bool holding() const noexcept { return line_.holding; }
     [[nodiscard]] bound side() const noexcept { return side_; }
 
     /// Where to record segments and events (nullptr: record nothing, allocate nothing).
@@ -50,15 +49,11 @@ public:
     struct state : line_state {
         T t, y;
     };
-    [[nodiscard]] state save() const noexcept { return {{cell_, hold_lo_, hold_hi_, holding_, domain_hold_}, t_, y_}; }
+    [[nodiscard]] state save() const noexcept { return {line_, t_, y_}; }
     void load(const state& s) noexcept {
+        line_ = s;
         t_ = s.t;
         y_ = s.y;
-        cell_ = s.cell;
-        hold_lo_ = s.hold_lo;
-        hold_hi_ = s.hold_hi;
-        holding_ = s.holding;
-        domain_hold_ = s.domain_hold;
     }
     /// Re-seats the bound at (t, y) in cell k, moving (after a change of resistance).
     void reseat(T t, T y, int k) noexcept { load({{k, 0, 0, false, false}, t, y}); }
@@ -77,10 +72,10 @@ public:
     /// allowance holds for any forcing once start and end lie in the cell, constant_step_allowance).
     /// Returns false (state untouched) when the slow path must run.
     [[nodiscard]] bool try_constant_step(T dt, T force, step_cache& c) noexcept {
-        if (holding_) return false;
-        if (c.cell != cell_ || c.dt != dt) {
-            if (!part_->has_below(cell_)) return false; // the domain floor needs the full logic
-            c = {cell_, dt, constant_step_of(part_->at(cell_), dt)};
+        if (line_.holding) return false;
+        if (c.cell != line_.cell || c.dt != dt) {
+            if (!part_->has_below(line_.cell)) return false; // the domain floor needs the full logic
+            c = {line_.cell, dt, constant_step_of(part_->at(line_.cell), dt)};
         }
         const constant_step<T>& s = c.step;
         if (!(y_ >= s.y_min && y_ <= s.y_max)) return false; // the allowance assumes a start in the cell
@@ -102,7 +97,7 @@ public:
             const T t_before = t_;
             const T t_w = std::min(t_target, T(f.next_break(t_)));
             const auto piece = localize(f, t_); // exact on [t_, t_w): no piece searches below
-            if (holding_)
+            if (line_.holding)
                 run_holding(piece, t_w);
             else
                 run_moving(piece, t_w);
@@ -121,10 +116,10 @@ private:
 
     template <class F>
     void run_moving(const F& f, T t_w) {
-        const cell<T>& c = part_->at(cell_);
+        const cell<T>& c = part_->at(line_.cell);
         const T a = c.slope;
         const T shift = sgn() * T(f.band(t_)) - c.intercept(side_);
-        const bool floor_cell = !part_->has_below(cell_);
+        const bool floor_cell = !part_->has_below(line_.cell);
         const T up = c.level_up();
         const T dn = floor_cell ? c.lo : c.level_down();
         const T eta = c.pad_hi;
@@ -155,14 +150,14 @@ private:
                                         ": finite-time blow-up"));
         t_ = t_e;
         y_ = y_end;
-        push_segment({t_s, t_e, y_s, y_, a, c.intercept(side_), c.lo, c.hi, rounding, motion::moving, cell_});
+        push_segment({t_s, t_e, y_s, y_, a, c.intercept(side_), c.lo, c.hi, rounding, motion::moving, line_.cell});
         if (!h.found) return;
         if (h.dir > 0) {
-            enter(f, part_->up(cell_), +1);
+            enter(f, part_->up(line_.cell), +1);
         } else if (floor_cell) {
             enter_domain_hold(f, t_);
         } else {
-            enter(f, part_->down(cell_), -1);
+            enter(f, part_->down(line_.cell), -1);
         }
     }
 
@@ -179,7 +174,7 @@ private:
     /// new line pushes the bound straight back while the old one pushed it across (sliding mode).
     template <class F>
     void enter(const F& f, int k_new, int dir) {
-        const int k_old = cell_;
+        const int k_old = line_.cell;
         const cell<T>& cn = part_->at(k_new);
         const cell<T>& co = part_->at(k_old);
         const T fb = T(f(t_)) + sgn() * T(f.band(t_));
@@ -190,21 +185,21 @@ private:
         const bool back = dir > 0 ? !(v_new > T(0)) : !(v_new < T(0));
         const bool pushed = dir > 0 ? v_old >= T(0) : v_old <= T(0);
         if (back && pushed) {
-            holding_ = true;
-            domain_hold_ = false;
-            hold_lo_ = dir > 0 ? k_old : k_new;
-            hold_hi_ = dir > 0 ? k_new : k_old;
-            cell_ = k_new;
+            line_.holding = true;
+            line_.domain_hold = false;
+            line_.hold_lo = dir > 0 ? k_old : k_new;
+            line_.hold_hi = dir > 0 ? k_new : k_old;
+            line_.cell = k_new;
             push_event({t_, side_, event_kind::slide_start, y_, edge, k_old, k_new});
             return;
         }
-        cell_ = k_new;
+        line_.cell = k_new;
         push_event({t_, side_, event_kind::crossing, y_, edge, k_old, k_new});
     }
 
     template <class F>
     void enter_domain_hold(const F& f, T t) {
-        const cell<T>& c = part_->at(cell_);
+        const cell<T>& c = part_->at(line_.cell);
         const T dmin = c.lo;
         const T band = T(f.band(t));
         const T fb = T(f(t)) + sgn() * band;
@@ -216,10 +211,10 @@ private:
             y_ = dmin; // valid: with F >= R(dmin) at dmin the true solution cannot go below dmin
         else
             y_ = std::max(y_, dmin);
-        holding_ = true;
-        domain_hold_ = true;
-        hold_hi_ = cell_;
-        push_event({t, side_, event_kind::domain_hold, y_, dmin, cell_, cell_});
+        line_.holding = true;
+        line_.domain_hold = true;
+        line_.hold_hi = line_.cell;
+        push_event({t, side_, event_kind::domain_hold, y_, dmin, line_.cell, line_.cell});
     }
 
     [[noreturn]] void throw_domain(T t, T fb, T r0, T dmin) const {
@@ -234,9 +229,9 @@ private:
     void run_holding(const F& f, T t_w) {
         using std::abs;
         const T band = sgn() * T(f.band(t_));
-        const cell<T>& ch = part_->at(hold_hi_);
-        const T r0 = domain_hold_ ? T(part_->resistance().value(ch.lo)) : T(0);
-        const T lo_line = domain_hold_ ? r0 - T(2) * detail::abs_of(band) : part_->at(hold_lo_).line(side_, y_);
+        const cell<T>& ch = part_->at(line_.hold_hi);
+        const T r0 = line_.domain_hold ? T(part_->resistance().value(ch.lo)) : T(0);
+        const T lo_line = line_.domain_hold ? r0 - T(2) * detail::abs_of(band) : part_->at(line_.hold_lo).line(side_, y_);
         const T hi_line = ch.line(side_, y_);
         bisection_stack<std::pair<T, T>> stack;
         stack.push({t_, t_w});
@@ -266,24 +261,22 @@ private:
             stack.push({m, t2});
             stack.push({t1, m});
         }
-        push_segment({t_, t_exit, y_, y_, T(0), T(0), ch.lo, ch.hi, T(0), motion::holding, hold_hi_});
-        const T t_prev = t_;
+        push_segment({t_, t_exit, y_, y_, T(0), T(0), ch.lo, ch.hi, T(0), motion::holding, line_.hold_hi});
         t_ = t_exit;
         if (dir == 0) return;
-        if (dir < 0 && domain_hold_) throw_domain(t_, T(f(t_)) + band, r0, ch.lo);
-        holding_ = false;
+        if (dir < 0 && line_.domain_hold) throw_domain(t_, T(f(t_)) + band, r0, ch.lo);
+        line_.holding = false;
         // Move with the line of the cell whose switching levels are not right at y_.
-        int k = dir > 0 ? hold_hi_ : hold_lo_;
-        if (!domain_hold_) {
+        int k = dir > 0 ? line_.hold_hi : line_.hold_lo;
+        if (!line_.domain_hold) {
             const cell<T>& c = part_->at(k);
             const T quarter = c.pad_hi / T(4);
-            if (dir > 0 && y_ < c.level_down() + quarter) k = hold_lo_;
-            if (dir < 0 && y_ > c.level_up() - quarter) k = hold_hi_;
+            if (dir > 0 && y_ < c.level_down() + quarter) k = line_.hold_lo;
+            if (dir < 0 && y_ > c.level_up() - quarter) k = line_.hold_hi;
         }
-        push_event({t_, side_, event_kind::slide_end, y_, ch.lo, hold_hi_, k});
-        cell_ = k;
-        domain_hold_ = false;
-        (void)t_prev;
+        push_event({t_, side_, event_kind::slide_end, y_, ch.lo, line_.hold_hi, k});
+        line_.cell = k;
+        line_.domain_hold = false;
     }
 
     void push_segment(const segment<T>& s) {
@@ -297,11 +290,7 @@ private:
     bound side_ = bound::lower;
     T t_ = T(0);
     T y_ = T(0);
-    int cell_ = 0;
-    bool holding_ = false;
-    bool domain_hold_ = false;
-    int hold_lo_ = 0;
-    int hold_hi_ = 0;
+    line_state line_;
     std::vector<segment<T>>* segments_ = nullptr;
     std::vector<switch_event<T>>* events_ = nullptr;
 };
