@@ -10,6 +10,7 @@ packages=(
     catch2                              # tests
     libbenchmark-dev                    # bench/
     libceres-dev nlohmann-json3-dev libcli11-dev  # sectan::diagnosis and the tools
+    libcsv-dev                          # sectan::diagnosis: the trial CSV reader
     gnuplot-nox                         # figures
     chromium                            # browser test of the HTML report
 )

@@ -132,3 +132,40 @@ TEST_CASE("effect registry: ids, unknown ids, skip reasons") {
     });
     CHECK(ext.resolve("alias_bias")->param_names() == std::vector<std::string>{"b"});
 }
+
+TEST_CASE("real CSV: quoted fields (RFC 4180), BOM, CRLF") {
+    std::string body;
+    for (int i = 0; i < 12; ++i)
+        body += "\"run, \"\"one\"\"\"," + std::to_string(i) + ",\"1000\"," + std::to_string(5.0 + 0.01 * i) + "\r\n";
+    const auto d = parse_trial_csv("\xEF\xBB\xBF\"run\",t,\"thrust\",speed\r\n" + body, "f.csv");
+    REQUIRE(d.runs.size() == 1);
+    CHECK(d.runs[0].label == "run, \"one\""); // embedded comma and doubled quotes
+    CHECK(d.runs[0].thrust[3] == 1000.0);
+    CHECK(d.runs[0].speed[11] == 5.11);
+    // A quoted label may hold a line break; the next record's line numbers stay right.
+    const auto multi = "run,t,thrust,speed\n\"a\nb\",0,1000,5\n" + rows("\"a\nb\"", 11, 1);
+    CHECK(has(csv_error("run,t,thrust,speed\n\"a\nb\",0,1000,5\na,1,x,5\n"), "f.csv:4:5: column 'thrust': 'x'"));
+    CHECK(parse_trial_csv(multi, "f.csv").runs.at(0).label == "a\nb");
+    // Column numbers count characters of the line, quotes included.
+    CHECK(has(csv_error("run,t,thrust,speed\n\"a\",\"0\",\"1000\",\"fast\"\n"), "f.csv:2:16: column 'speed': 'fast'"));
+}
+
+TEST_CASE("malformed quotes and ';'-separated files are refused with a hint") {
+    CHECK(has(csv_error("run,t,thrust,speed\n\"a\"x,0,1000,5\n"), "f.csv:2:4: malformed quoted field"));
+    CHECK(has(csv_error("run,t,thrust,speed\na,0,1000,5\n\"a,1,1000,5\n"), "f.csv:3:1: quoted field not closed"));
+    CHECK(has(csv_error("run;t;thrust;speed\na;0;1000;5\n"),
+              "f.csv:1:1: the header looks like ';'-separated: this reader takes ','-separated CSV"));
+    CHECK(has(csv_error("\xEF\xBB\xBFrun;t;thrust;speed\r\n"), "looks like ';'-separated"));
+}
+
+TEST_CASE("times are run-local; the file's first time of each run is kept") {
+    const auto d = parse_trial_csv("run,t,thrust,speed\n" + rows("a", 12, 1.7e9) + rows("b", 12, 5), "f.csv");
+    CHECK(d.runs[0].t_offset == 1.7e9);
+    CHECK(d.runs[0].t[0] == 0.0);
+    CHECK(d.runs[0].t[11] == 11.0);
+    CHECK(d.runs[1].t_offset == 5.0);
+    CHECK(d.runs[1].t[1] == 1.0);
+    // Messages still quote the file's times.
+    CHECK(has(csv_error("run,t,thrust,speed\n" + rows("a", 12, 1.7e9) + "a,1700000005,1000,5\n"),
+              "t = 1700000005 is not increasing"));
+}

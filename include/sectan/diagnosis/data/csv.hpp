@@ -3,19 +3,25 @@
 // Strict on purpose: a diagnosis built on a silently mangled file is worse than none, so every
 // defect is an input_error naming file, line and column. Columns `run`, `t`, `thrust`, `speed`
 // are required; `heading` and `wind` are optional; every other column must be numeric and is
-// kept as a channel (issue 7 builds force terms from them).
+// kept as a channel (issue 7 builds force terms from them). Cells are split by libcsv (RFC 4180:
+// quoted fields with embedded ',', '"' or newlines; BOM and CRLF accepted).
 #pragma once
 
 #include <sectan/error.hpp>
 
+#include <csv.h> // libcsv (Debian libcsv-dev): RFC 4180 parsing
+
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <new>
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace sectan::diagnosis {
@@ -23,7 +29,10 @@ namespace sectan::diagnosis {
 /// One trial run: samples sorted by strictly increasing `t`.
 struct run_data {
     std::string label;
+    /// Run-local time: `t` counts from the run's first sample, which was at `t_offset` in the
+    /// file (epoch timestamps, ~1.7e9 s, would leave the solvers no precision for a step).
     std::vector<double> t, thrust, speed;
+    double t_offset = 0;
     std::vector<double> heading; ///< degrees; empty when the file has no `heading` column
     std::vector<double> wind;    ///< head-wind component (m/s); empty when absent
     std::map<std::string, std::vector<double>> channels; ///< every other numeric column
@@ -61,19 +70,129 @@ inline std::string trim(std::string_view s) {
     return std::string(s.substr(b, e - b));
 }
 
-/// Splits one line on commas; `starts` receives each cell's 1-based column (character offset).
-inline std::vector<std::string> split_cells(std::string_view line, std::vector<std::size_t>& starts) {
+/// One record as libcsv delivers it (quotes removed, "" undone), with the text it came from so
+/// that a message can name the line and column of a cell.
+struct csv_record {
     std::vector<std::string> cells;
-    starts.clear();
-    std::size_t begin = 0;
-    for (std::size_t i = 0; i <= line.size(); ++i) {
-        if (i == line.size() || line[i] == ',') {
-            cells.push_back(trim(line.substr(begin, i - begin)));
-            starts.push_back(begin + 1);
-            begin = i + 1;
-        }
+    std::size_t line = 0;  ///< line of the record's first character
+    std::string_view text; ///< from the record's first line to the end of its last line
+};
+
+/// RFC 4180 records (quoted fields, embedded ',' '"' and newlines, CRLF) read by libcsv in
+/// strict mode, one physical line at a time so records keep their line numbers; blank lines
+/// outside a record are skipped. Cells are trimmed of blanks outside their quotes.
+class csv_reader {
+public:
+    csv_reader(std::string_view text, const std::string& source) : text_(text), source_(source) {
+        if (csv_init(&parser_, CSV_STRICT | CSV_STRICT_FINI | CSV_APPEND_NULL) != 0)
+            throw std::bad_alloc();
     }
-    return cells;
+    ~csv_reader() { csv_free(&parser_); }
+    csv_reader(const csv_reader&) = delete;
+    csv_reader& operator=(const csv_reader&) = delete;
+
+    /// The next record, or false at the end of the text.
+    bool next(csv_record& out) {
+        while (ready_.empty() && !finished_) feed_line();
+        if (ready_.empty()) return false;
+        out = std::move(ready_.front());
+        ready_.erase(ready_.begin());
+        return true;
+    }
+    [[nodiscard]] std::size_t lines() const { return line_no_; }
+
+private:
+    static void on_cell(void* s, std::size_t len, void* self) {
+        auto& r = *static_cast<csv_reader*>(self);
+        r.cells_.push_back(trim(std::string_view(s ? static_cast<const char*>(s) : "", s ? len : 0)));
+    }
+    static void on_record(int, void* self) {
+        auto& r = *static_cast<csv_reader*>(self);
+        r.ready_.push_back({std::move(r.cells_), r.record_line_,
+                            r.text_.substr(r.record_begin_, r.pos_ - r.record_begin_)});
+        r.cells_.clear();
+        r.in_record_ = false;
+    }
+    [[noreturn]] void malformed(std::size_t at) const {
+        csv_fail(source_, line_no_, at - line_begin_ + 1,
+                 "malformed quoted field: a quoted field must end at its closing '\"' before the next ',' "
+                 "or line end, and a '\"' inside it must be doubled (RFC 4180)");
+    }
+    void feed_line() {
+        if (pos_ >= text_.size()) {
+            pos_ = text_.size();
+            if (csv_fini(&parser_, on_cell, on_record, this) != 0)
+                csv_fail(source_, record_line_, 1,
+                         "quoted field not closed: the file ends inside a '\"'-quoted field (RFC 4180)");
+            finished_ = true;
+            return;
+        }
+        std::size_t nl = text_.find('\n', pos_);
+        nl = nl == std::string_view::npos ? text_.size() : nl + 1;
+        const std::string_view line = text_.substr(pos_, nl - pos_);
+        ++line_no_;
+        line_begin_ = pos_;
+        if (!in_record_) {
+            if (trim(line).find_first_not_of('\n') == std::string::npos) { // blank line
+                pos_ = nl;
+                return;
+            }
+            in_record_ = true;
+            record_line_ = line_no_;
+            record_begin_ = pos_;
+        }
+        const std::size_t begin = pos_;
+        pos_ = nl; // a record completed in this line ends here
+        const std::size_t used = csv_parse(&parser_, line.data(), line.size(), on_cell, on_record, this);
+        if (used != line.size()) malformed(begin + used);
+    }
+
+    std::string_view text_;
+    const std::string& source_;
+    csv_parser parser_{};
+    std::vector<std::string> cells_;
+    std::vector<csv_record> ready_;
+    std::size_t pos_ = 0, line_no_ = 0, line_begin_ = 0, record_line_ = 1, record_begin_ = 0;
+    bool in_record_ = false, finished_ = false;
+};
+
+/// Line and 1-based column of each cell of `r` (for messages only: the record is parsed again,
+/// byte by byte, to learn where each cell starts).
+inline std::vector<std::pair<std::size_t, std::size_t>> cell_positions(const csv_record& r) {
+    std::vector<std::pair<std::size_t, std::size_t>> at;
+    struct state {
+        std::size_t offset = 0, next_start = 0;
+        std::vector<std::size_t> starts;
+    } st;
+    csv_parser p{};
+    if (csv_init(&p, CSV_STRICT | CSV_APPEND_NULL) != 0) throw std::bad_alloc();
+    auto cell = [](void*, std::size_t, void* v) {
+        auto& s = *static_cast<state*>(v);
+        s.starts.push_back(s.next_start);
+        s.next_start = s.offset + 1;
+    };
+    for (; st.offset < r.text.size(); ++st.offset)
+        if (csv_parse(&p, r.text.data() + st.offset, 1, cell, nullptr, &st) != 1) break;
+    if (st.starts.size() < r.cells.size()) csv_fini(&p, cell, nullptr, &st);
+    csv_free(&p);
+    for (std::size_t b : st.starts) {
+        std::size_t line = r.line, line_start = 0;
+        for (std::size_t i = 0; i < b && i < r.text.size(); ++i)
+            if (r.text[i] == '\n') {
+                ++line;
+                line_start = i + 1;
+            }
+        at.emplace_back(line, b - line_start + 1);
+    }
+    while (at.size() < r.cells.size()) at.emplace_back(r.line, 1);
+    return at;
+}
+
+/// x with 6 significant digits, for messages about measured values.
+inline std::string fmt_g(double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", x);
+    return buf;
 }
 
 /// Parses a finite double filling the whole cell (no locale, no trailing junk).
@@ -95,38 +214,27 @@ inline bool parse_number(const std::string& cell, double& out) {
     using detail::csv_fail;
     trial_data data;
     data.source = source;
-    std::size_t pos = 0, line_no = 0;
-    if (text.substr(0, 3) == "\xEF\xBB\xBF") pos = 3; // UTF-8 byte order mark
-    auto next_line = [&](std::string_view& line) {
-        if (pos >= text.size()) return false;
-        std::size_t nl = text.find('\n', pos);
-        if (nl == std::string_view::npos) nl = text.size();
-        line = text.substr(pos, nl - pos);
-        pos = nl + 1;
-        ++line_no;
-        return true;
-    };
-    std::string_view line;
-    std::vector<std::size_t> starts;
+    if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3); // UTF-8 byte order mark
+    detail::csv_reader reader(text, source);
+    detail::csv_record rec;
     // Header: the first non-blank line.
     std::vector<std::string> header;
-    while (next_line(line)) {
-        if (!detail::trim(line).empty()) {
-            header = detail::split_cells(line, starts);
-            break;
-        }
-    }
+    if (reader.next(rec)) header = rec.cells;
     if (header.empty()) csv_fail(source, 1, 1, "empty file (no header row)");
-    const std::size_t header_line = line_no;
-    const std::vector<std::size_t> header_starts = starts;
+    const std::size_t header_line = rec.line;
+    const auto header_at = detail::cell_positions(rec);
+    if (header.size() == 1 && rec.text.find(';') != std::string_view::npos)
+        csv_fail(source, header_line, 1,
+                 "the header looks like ';'-separated: this reader takes ','-separated CSV (RFC 4180); "
+                 "convert the file (';' to ',', and decimal commas to points)");
     int c_run = -1, c_t = -1, c_thrust = -1, c_speed = -1, c_heading = -1, c_wind = -1;
     std::vector<int> channel_cols;
     for (std::size_t c = 0; c < header.size(); ++c) {
         const std::string& h = header[c];
-        if (h.empty()) csv_fail(source, header_line, header_starts[c], "empty column name");
+        if (h.empty()) csv_fail(source, header_at[c].first, header_at[c].second, "empty column name");
         for (std::size_t p = 0; p < c; ++p)
             if (header[p] == h)
-                csv_fail(source, header_line, header_starts[c], "duplicate column '" + h + "'");
+                csv_fail(source, header_at[c].first, header_at[c].second, "duplicate column '" + h + "'");
         if (h == "run") c_run = int(c);
         else if (h == "t") c_t = int(c);
         else if (h == "thrust") c_thrust = int(c);
@@ -149,19 +257,22 @@ inline bool parse_number(const std::string& cell, double& out) {
     std::vector<std::size_t> last_line; // per run: line of its previous sample
     std::vector<double> values(header.size());
     bool any_row = false;
-    while (next_line(line)) {
-        if (detail::trim(line).empty()) continue;
-        const auto cells = detail::split_cells(line, starts);
-        if (cells.size() != header.size())
-            csv_fail(source, line_no, starts.back(),
-                     sectan::message("expected ", header.size(), " cells, found ", cells.size()));
+    while (reader.next(rec)) {
+        const auto& cells = rec.cells;
+        const std::size_t line_no = rec.line;
+        if (cells.size() == 1 && cells[0].empty()) continue; // a line of blanks
+        auto at = [&](std::size_t c) { return detail::cell_positions(rec).at(c); };
+        if (cells.size() != header.size()) {
+            const auto [l, col] = at(cells.size() - 1);
+            csv_fail(source, l, col, sectan::message("expected ", header.size(), " cells, found ", cells.size()));
+        }
         for (std::size_t c = 0; c < cells.size(); ++c) {
             if (int(c) == c_run) {
-                if (cells[c].empty()) csv_fail(source, line_no, starts[c], "empty run label");
+                if (cells[c].empty()) csv_fail(source, at(c).first, at(c).second, "empty run label");
                 continue;
             }
             if (!detail::parse_number(cells[c], values[c]))
-                csv_fail(source, line_no, starts[c],
+                csv_fail(source, at(c).first, at(c).second,
                          "column '" + header[c] + "': '" + cells[c].substr(0, 40) +
                              "' is not a finite number");
         }
@@ -177,7 +288,7 @@ inline bool parse_number(const std::string& cell, double& out) {
         run_data& r = data.runs[it->second];
         const double t = values[std::size_t(c_t)];
         if (!r.t.empty() && t <= r.t.back())
-            csv_fail(source, line_no, starts[std::size_t(c_t)],
+            csv_fail(source, at(std::size_t(c_t)).first, at(std::size_t(c_t)).second,
                      sectan::message(t == r.t.back() ? "duplicate timestamp t = " : "t = ", t,
                                              t == r.t.back() ? "" : " is not increasing", " in run '",
                                              label, "' (previous sample on line ",
@@ -196,6 +307,10 @@ inline bool parse_number(const std::string& cell, double& out) {
             csv_fail(source, last_line[k], 1,
                      sectan::message("run '", data.runs[k].label, "' has ", data.runs[k].size(),
                                              " samples; at least ", min_run_samples, " are needed"));
+    for (auto& r : data.runs) { // to run-local time (exact: t and t[0] are within a factor 2)
+        r.t_offset = r.t.front();
+        for (double& t : r.t) t -= r.t_offset;
+    }
     return data;
 }
 

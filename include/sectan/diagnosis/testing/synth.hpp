@@ -242,7 +242,8 @@ struct truth_ship {
     return out;
 }
 
-/// Writes trial data as CSV (columns run,t,thrust,speed[,heading][,wind][,channels...]).
+/// Writes trial data as CSV (columns run,t,thrust,speed[,heading][,wind][,channels...]), times in
+/// the file's time base (t + t_offset).
 inline void write_trial_csv(const trial_data& data, const std::string& path) {
     std::ofstream f(path);
     if (!f) throw sectan::input_error(path + ": cannot open for writing");
@@ -255,7 +256,7 @@ inline void write_trial_csv(const trial_data& data, const std::string& path) {
     for (const auto& r : data.runs)
         for (std::size_t i = 0; i < r.size(); ++i) {
             f << r.label;
-            std::snprintf(buf, sizeof buf, ",%.6f,%.3f,%.6f", r.t[i], r.thrust[i], r.speed[i]);
+            std::snprintf(buf, sizeof buf, ",%.6f,%.3f,%.6f", r.t[i] + r.t_offset, r.thrust[i], r.speed[i]);
             f << buf;
             if (data.has_heading) {
                 std::snprintf(buf, sizeof buf, ",%.4f", r.heading[i]);
