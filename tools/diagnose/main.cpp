@@ -28,6 +28,9 @@ int main(int argc, char** argv) {
     app.add_option("--holdout", holdout_path,
                    "trial data CSV to validate on: held-out metrics from its runs instead of leave-one-run-out");
     app.add_option("--html", html_path, "self-contained HTML report to write (figures by gnuplot)");
+    bool keep_outliers = false;
+    app.add_flag("--keep-outliers", keep_outliers,
+                 "keep the samples the screening finds (dropouts, spikes, frozen sensor, gaps); report them only");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -41,6 +44,7 @@ int main(int argc, char** argv) {
         opt.effects = sectan_diagnose::split_list(effects);
         for (const auto& id : opt.effects) (void)opt.registry.resolve(id); // unknown ids fail before any work
         opt.jobs = jobs;
+        opt.keep_outliers = keep_outliers;
         const auto model = dg::read_model(model_path);
         const auto data = dg::read_trial_csv(data_path);
         (void)dg::term_channels(data, terms); // unknown --channels fail before any work

@@ -122,6 +122,11 @@ inline void nominal_step(diagnosis& d, const nominal_model& m, const trial_data&
     d.nominal_gap = gap_of(d.nominal_rms, d.noise.sigma);
     d.width_tol = d.noise.sigma / 100;
     for (std::size_t k = 0; k < data.runs.size(); ++k) {
+        if (!(d.nominal.u0[k] >= 0)) // else the envelope's solver fails with a message naming no run
+            throw sectan::input_error(sectan::message(
+                data.source, ": run '", data.runs[k].label, "': the nominal model reaches this run's speeds only from "
+                "an initial speed of ", detail::fmt_g(d.nominal.u0[k]), " m/s at its first sample: the model (mass ",
+                m.mass, ", d ", m.d, ", l ", m.l, ") does not match the data's scale; check the model file and the units of speed and thrust"));
         d.envelopes.push_back(nominal_envelope(m, data.runs[k], d.nominal.u0[k], d.width_tol));
         auto sp = find_spans(data.runs[k], k, d.envelopes[k].lower, d.envelopes[k].upper, d.noise, opt.spans);
         d.spans.insert(d.spans.end(), sp.begin(), sp.end());

@@ -39,6 +39,8 @@ struct diagnosis_options : diagnose_options {
     /// Trials to validate on: candidates are fitted on the data and scored on these runs
     /// (`--holdout`); empty: leave-one-run-out.
     std::optional<trial_data> holdout;
+    /// Keep what the screening (data/screen.hpp) finds, reporting it only (`--keep-outliers`).
+    bool keep_outliers = false;
 };
 
 } // namespace sectan::diagnosis

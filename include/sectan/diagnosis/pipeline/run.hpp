@@ -4,12 +4,15 @@
 //   const auto r = sectan::diagnosis::run_diagnosis(model, data, o);
 //   r.verdict().status;                               // verdict_status::explained, ...
 //
-// Steps, in order, each done once: the leave-one-run-out diagnosis (diagnose.hpp); when
+// Steps, in order, each done once: screening of the data (and holdout) file (data/screen.hpp)
+// and the refusal of what the models cannot take (data/admissible.hpp); the leave-one-run-out diagnosis (diagnose.hpp); when
 // o.holdout is set, every candidate is rescored on the holdout trials and ranked again; the
 // ambiguity search (fit/ambiguity.hpp) on the final ranking; the verdict (verdict.hpp). The
 // result is built at the end and never changed: the reports (report/) only read it.
 #pragma once
 
+#include <sectan/diagnosis/data/admissible.hpp>
+#include <sectan/diagnosis/data/screen.hpp>
 #include <sectan/diagnosis/fit/ambiguity.hpp>
 #include <sectan/diagnosis/fit/holdout.hpp>
 #include <sectan/diagnosis/pipeline/diagnose.hpp>
@@ -30,7 +33,8 @@ struct diagnosis_result {
     const std::optional<holdout_summary> holdout; ///< set when the candidates were scored on a holdout file
     const ambiguity ambiguous;                    ///< per candidate of findings.candidates
     const diagnose_options options;               ///< the thresholds used (quoted by the reports)
-    const trial_data data;                        ///< the data file's trials (drawn by the HTML report)
+    const trial_data data;                        ///< the data file's trials as diagnosed, after screening (drawn by the HTML report)
+    const screening screened;                     ///< samples excluded (or, with keep_outliers, only found) in data and holdout
 
     [[nodiscard]] const diagnosis_verdict& verdict() const { return findings.verdict; }
     /// "holdout file" or "leave-one-run-out" (the report's `heldout_method`).
@@ -59,12 +63,21 @@ inline holdout_summary holdout_step(diagnosis& d, const nominal_model& m, const 
 /// Fit, hold-out (or leave-one-run-out) validation, ambiguity and verdict of `data` against `m`.
 [[nodiscard]] inline diagnosis_result run_diagnosis(const nominal_model& m, const trial_data& data,
                                                     const diagnosis_options& o = {}) {
-    auto d = detail::rank_candidates(m, data, o.registry, o);
+    screening found;
+    trial_data used = screen_trials(data, o.keep_outliers, found);
+    check_admissible(used);
+    std::optional<trial_data> holdout;
+    if (o.holdout) {
+        holdout = screen_trials(*o.holdout, o.keep_outliers, found);
+        check_admissible(*holdout);
+    }
+    auto d = detail::rank_candidates(m, used, o.registry, o);
     std::optional<holdout_summary> hs;
-    if (o.holdout) hs = detail::holdout_step(d, m, *o.holdout);
-    auto amb = find_ambiguity(d.candidates, m, data, o.ambiguity);
+    if (holdout) hs = detail::holdout_step(d, m, *holdout);
+    auto amb = find_ambiguity(d.candidates, m, used, o.ambiguity);
     d.verdict = with_ambiguity(decide_verdict(d, o, hs ? " (on the data file)" : ""), d.candidates, amb);
-    return {std::move(d), std::move(hs), std::move(amb), static_cast<const diagnose_options&>(o), data};
+    return {std::move(d), std::move(hs), std::move(amb), static_cast<const diagnose_options&>(o), std::move(used),
+            std::move(found)};
 }
 
 } // namespace sectan::diagnosis

@@ -341,6 +341,21 @@ inline std::string verdict_words(const diagnosis_result& r) {
     h << "<h2>Verdict: " << html_escape(to_string(d.verdict.status)) << "</h2>\n<div class='verdict'>" << detail::verdict_words(r)
       << "</div>\n";
 
+    if (!r.screened.samples.empty()) {
+        const auto& sc = r.screened;
+        h << "<h2>Screening</h2>\n<p class='small'>" << sc.excluded() << " sample(s) excluded"
+          << (sc.kept ? " (none: kept on request)" : "") << "; times are run-local (s).</p>\n<table><tr><th class='l'>"
+             "action</th><th class='l'>run</th><th>t (s)</th><th class='l'>column</th><th>value</th><th class='l'>reason"
+             "</th></tr>\n";
+        for (std::size_t i = 0; i < sc.samples.size() && i < 20; ++i) {
+            const auto& e = sc.samples[i];
+            h << "<tr><td class='l'>" << sc.action(e) << "</td><td class='l'>" << html_escape(e.run) << "</td><td>"
+              << fmt("%.3f", e.t) << "</td><td class='l'>" << html_escape(e.column) << "</td><td>" << fmt("%.6g", e.value)
+              << "</td><td class='l'>" << html_escape(e.reason) << "</td></tr>\n";
+        }
+        h << "</table>\n";
+        if (sc.samples.size() > 20) h << "<p class='small'>" << sc.samples.size() - 20 << " more in the JSON report.</p>\n";
+    }
     h << "<h2>Runs</h2>\n";
     for (std::size_t k = 0; k < data.runs.size(); ++k)
         h << "<figure id='run-" << k << "'>" << render_svg(detail::run_figure(d, data, k, o)) << "</figure>\n";

@@ -122,6 +122,15 @@ inline nlohmann::json candidate_json(const candidate_result& c) {
     report["ambiguity_rule"] = {{"gap_tolerance", o.gap_tolerance}, {"min_correlation", o.min_correlation},
                                 {"rule", "held-out gaps within gap_tolerance (relative) and extra-force histories "
                                          "correlated >= min_correlation"}};
+    report["excluded_samples"] = nlohmann::json::array();
+    for (const auto& e : r.screened.samples)
+        report["excluded_samples"].push_back({{"source", e.source}, {"run", e.run}, {"t", e.t}, {"t_file", e.t_file},
+                                              {"column", e.column}, {"value", detail::number(e.value)},
+                                              {"reason", e.reason}, {"action", r.screened.action(e)}});
+    report["excluded_count"] = r.screened.excluded();
+    report["outliers_kept"] = r.screened.kept;
+    report["run_time_offsets"] = nlohmann::json::object();
+    for (const auto& run : r.data.runs) report["run_time_offsets"][run.label] = run.t_offset;
     report["heldout_method"] = r.heldout_method();
     if (r.holdout) report["holdout"] = to_json(*r.holdout);
     return report;

@@ -75,6 +75,19 @@ inline void print_summary(const diagnosis& d, std::ostream& out) {
 /// when a holdout file was used.
 inline void print_summary(const diagnosis_result& r, std::ostream& out) {
     print_summary(r.findings, out);
+    const auto& sc = r.screened;
+    if (!sc.samples.empty()) {
+        out << "screening: " << sc.samples.size() << (sc.kept ? " finding(s) kept (--keep-outliers)" : " finding(s)") << ", "
+            << sc.excluded() << " sample(s) excluded:\n";
+        char buf[256];
+        for (std::size_t i = 0; i < sc.samples.size() && i < 10; ++i) {
+            const auto& e = sc.samples[i];
+            std::snprintf(buf, sizeof buf, "  %-8s run %-6s t %10.3f %-7s %12.6g  ", sc.action(e), e.run.c_str(), e.t,
+                          e.column.c_str(), e.value);
+            out << buf << e.reason << '\n';
+        }
+        if (sc.samples.size() > 10) out << "  ... " << sc.samples.size() - 10 << " more in the report\n";
+    }
     if (r.holdout) out << "held-out metrics from " << r.holdout->runs.size() << " run(s) of " << r.holdout->source << '\n';
 }
 
