@@ -44,6 +44,36 @@ if(TARGET sectan-diagnose AND TARGET sectan-synth)
         --data ${_data}/short_run.csv --model ${_data}/bad_mass.json --out ${_w}/x.json)
     diagnosis_cli(diagnosis_cli_missing_field 1 "missing_field.json: missing field 'thrust_factor'" ${_diag}
         --data ${_data}/short_run.csv --model ${_data}/missing_field.json --out ${_w}/x.json)
+    # Real-world data (issue 14): refused before any work with run, time and what to do.
+    diagnosis_cli(diagnosis_cli_astern 1
+        "error: .*astern.csv: run 'a' has negative speed -0.5 m/s at t = 7 s: astern data needs a signed resistance"
+        ${_diag} --data ${_data}/astern.csv --model ${_data}/model.json --out ${_w}/x.json)
+    diagnosis_cli(diagnosis_cli_negative_thrust 1
+        "error: .*negative_thrust.csv: run 'a' has negative thrust -500 N at t = 15 s: astern thrust \\(crash stop\\)"
+        ${_diag} --data ${_data}/negative_thrust.csv --model ${_data}/model.json --out ${_w}/x.json)
+    diagnosis_cli(diagnosis_cli_constant_speed 1
+        "error: .*constant_speed.csv: run 'a' has speed 5 m/s in all 12 samples: nothing to fit"
+        ${_diag} --data ${_data}/constant_speed.csv --model ${_data}/model.json --out ${_w}/x.json)
+    diagnosis_cli(diagnosis_cli_min_samples 1
+        "error: .*short_runs.csv: the longest run \\('a'\\) has 10 samples; the noise estimate needs 61 in at least one run"
+        ${_diag} --data ${_data}/short_runs.csv --model ${_data}/model.json --out ${_w}/x.json)
+    diagnosis_cli(diagnosis_cli_semicolon 1 "error: .*semicolon.csv:1:1: the header looks like ';'-separated: "
+        ${_diag} --data ${_data}/semicolon.csv --model ${_data}/model.json --out ${_w}/x.json)
+    diagnosis_cli(diagnosis_cli_bad_quote 1 "error: .*bad_quote.csv:5:5: malformed quoted field" ${_diag}
+        --data ${_data}/bad_quote.csv --model ${_data}/model.json --out ${_w}/x.json)
+    diagnosis_cli(diagnosis_cli_l_half 1
+        "error: .*lag.csv: run '1': the nominal model reaches this run's speeds only from an initial speed of -[0-9.]+ m/s"
+        ${_diag} --data ${_w}/lag.csv --model ${_data}/model_l05.json --out ${_w}/x.json --effects added_mass)
+    # One dropout in the synthetic lag data: excluded and reported, same verdict; kept, refused.
+    add_test(NAME diagnosis_cli_dropout_data COMMAND ${CMAKE_COMMAND} -DIN=${_w}/lag.csv -DOUT=${_w}/lag_dropout.csv
+        -DLINE=1001 -DCOLUMN=4 -DVALUE=-999 -P "${CMAKE_CURRENT_SOURCE_DIR}/edit_csv.cmake")
+    diagnosis_cli(diagnosis_cli_dropout 0 "verdict: explained by engine_lag.*excluded +run 1 +t +[0-9.]+ speed +-999 +spike or dropout"
+        ${_diag} --data ${_w}/lag_dropout.csv --model ${_w}/model.json --out ${_w}/dropout.json --jobs 2)
+    diagnosis_cli(diagnosis_cli_keep_outliers 1 "error: .*lag_dropout.csv: run '1' has negative speed -999 m/s at t = "
+        ${_diag} --data ${_w}/lag_dropout.csv --model ${_w}/model.json --out ${_w}/x.json --keep-outliers)
+    set_tests_properties(diagnosis_cli_l_half diagnosis_cli_dropout_data PROPERTIES DEPENDS diagnosis_cli_synth)
+    set_tests_properties(diagnosis_cli_dropout_data PROPERTIES LABELS diagnosis)
+    set_tests_properties(diagnosis_cli_dropout diagnosis_cli_keep_outliers PROPERTIES DEPENDS diagnosis_cli_dropout_data)
     diagnosis_cli(diagnosis_cli_unknown_effect 1 "unknown effect id 'warp'" ${_diag} --data ${_data}/short_run.csv
         --model ${_data}/model.json --out ${_w}/x.json --effects added_mass,warp)
 endif()

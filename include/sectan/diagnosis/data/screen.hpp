@@ -4,10 +4,11 @@
 // least-squares fit arbitrarily far, so every run is screened first and what is clearly not
 // physical is excluded (or, with `keep`, only reported):
 // * spike / dropout in speed or thrust: |x - running median of 11 samples| above 10 robust
-//   standard deviations (1.4826 * MAD of that residual over the run) and above 1% of the
+//   standard deviations (1.4826 * MAD of that residual over the run) and above 10% of the
 //   signal's level. The median ignores up to 5 bad samples in a row and follows thrust steps
-//   exactly; Gaussian noise exceeds 10 sigma with probability 1e-23, and the 1% floor keeps a
-//   noise-free signal's curvature (or a quantised one with MAD 0) from being "outliers".
+//   exactly; Gaussian noise exceeds 10 sigma with probability 1e-23. Real thrust is not
+//   Gaussian (KVLCC2's oscillates by up to 17 robust sigma, 2.6% of its level, in turns), so the
+//   10% floor decides there; it also keeps a noise-free or quantised signal (MAD 0) whole.
 // * frozen speed: the same value repeated exactly L >= 5 times in a row where the run's other
 //   consecutive samples repeat with frequency p and n * p^(L-1) < 1e-3 (a noisy sensor does
 //   not repeat that often by chance; a coarsely quantised one is left alone). The first value
@@ -92,7 +93,7 @@ inline std::vector<char> spikes(const std::vector<double>& t, const std::vector<
     const double spread = sorted[n * 95 / 100] - sorted[n * 5 / 100];
     const double level = std::max(std::abs(sorted[n / 2]), spread);
     const double s = std::max(1.4826 * median_of(abs_r), 1e-3 * level);
-    auto outlier = [&](double res) { return !(std::abs(res) <= 10 * s) && std::abs(res) > 0.01 * level; };
+    auto outlier = [&](double res) { return !(std::abs(res) <= 10 * s) && std::abs(res) > 0.1 * level; };
     for (std::size_t i = 0; i < n; ++i) bad[i] = outlier(r[i]) && (i >= h && i + h < n ? true : outlier(r_line[i]));
     return bad;
 }

@@ -1,0 +1,18 @@
+# Copies the CSV IN to OUT with cell COLUMN (1-based) of line LINE (1-based) replaced by VALUE:
+# one bad sample in otherwise good data. Prints "SKIPPED: ..." when IN is absent.
+if(NOT EXISTS "${IN}")
+    message("SKIPPED: ${IN} not found")
+    return()
+endif()
+file(STRINGS "${IN}" lines)
+math(EXPR i "${LINE} - 1")
+list(GET lines ${i} row)
+string(REPLACE "," ";" cells "${row}")
+math(EXPR c "${COLUMN} - 1")
+list(REMOVE_AT cells ${c})
+list(INSERT cells ${c} "${VALUE}")
+string(REPLACE ";" "," row "${cells}")
+list(REMOVE_AT lines ${i})
+list(INSERT lines ${i} "${row}")
+list(JOIN lines "\n" text)
+file(WRITE "${OUT}" "${text}\n")
