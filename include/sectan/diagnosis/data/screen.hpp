@@ -187,20 +187,20 @@ inline run_data take_rows(const run_data& run, std::size_t a, std::size_t b, con
         if (keep) {
             out.runs.push_back(run);
         } else {
-        cuts.push_back(n);
-        std::size_t a = 0;
-        for (std::size_t part = 0; part < cuts.size(); ++part) {
-            auto piece = detail::take_rows(run, a, cuts[part], drop);
-            if (part > 0) piece.label += "#" + std::to_string(part + 1);
-            if (piece.size() >= min_run_samples) out.runs.push_back(std::move(piece));
-            else
-                for (std::size_t i = a; i < cuts[part]; ++i)
-                    if (!drop[i])
-                        note(run, i, "t", run.t[i],
-                             sectan::message("part '", piece.label, "' between gaps has ", piece.size(),
-                                             " samples; at least ", min_run_samples, " are needed"));
-            a = cuts[part];
-        }
+            cuts.push_back(n);
+            std::size_t a = 0;
+            for (std::size_t part = 0; part < cuts.size(); ++part) {
+                auto piece = detail::take_rows(run, a, cuts[part], drop);
+                if (part > 0) piece.label += "#" + std::to_string(part + 1);
+                if (piece.size() >= min_run_samples) out.runs.push_back(std::move(piece));
+                else
+                    for (std::size_t i = a; i < cuts[part]; ++i)
+                        if (!drop[i])
+                            note(run, i, "t", run.t[i],
+                                 sectan::message("part '", piece.label, "' between gaps has ", piece.size(),
+                                                 " samples; at least ", min_run_samples, " are needed"));
+                a = cuts[part];
+            }
         }
         std::stable_sort(found.samples.begin() + std::ptrdiff_t(first_note), found.samples.end(),
                          [](const auto& x, const auto& y) { return x.t < y.t; });
