@@ -44,16 +44,6 @@ trial_data dirty(const trial_data& clean) {
 
 bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
-template <class F>
-std::string input_error_of(F f) {
-    try {
-        f();
-    } catch (const sectan::input_error& e) {
-        return e.what();
-    }
-    return "<no input_error>";
-}
-
 } // namespace
 
 TEST_CASE("clean synthetic trials lose nothing in screening") {
@@ -131,8 +121,9 @@ TEST_CASE("the verdict on screened data equals the clean data's; keep_outliers k
     CHECK(json.at("excluded_samples").at(0).at("run") == "1");
     // Kept, the dropout reaches the refusal of negative speeds (astern) before any work.
     o.keep_outliers = true;
-    const auto e = input_error_of([&] { (void)run_diagnosis(lag_trials().ship, dirty(clean), o); });
-    CHECK(has(e, "run '1' has negative speed -999 m/s at t = "));
+    const auto kept = dirty(clean);
+    CHECK_THROWS_AS((void)run_diagnosis(lag_trials().ship, kept, o), sectan::input_error);
+    CHECK_THROWS_WITH((void)run_diagnosis(lag_trials().ship, kept, o), Catch::Contains("run '1' has negative speed -999 m/s at t = "));
 }
 
 TEST_CASE("epoch timestamps give the same diagnosis") {
