@@ -60,6 +60,7 @@ TEST_CASE("dropout, spike, frozen speed and gap are excluded and reported") {
     const auto bad = dirty(clean);
     screening found;
     const auto out = screen_trials(bad, false, found);
+    for (const auto& e : found.samples) UNSCOPED_INFO(e.run << " t=" << e.t << " " << e.column << " " << e.reason);
     REQUIRE(found.samples.size() == 1 + 1 + 40 + 1);
     const auto& e0 = found.samples[0];
     CHECK(e0.run == "1");

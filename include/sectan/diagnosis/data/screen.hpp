@@ -168,18 +168,16 @@ inline run_data take_rows(const run_data& run, std::size_t a, std::size_t b, con
             if (stuck[i] && !bad_speed[i]) note(run, i, "speed", run.speed[i], "frozen sensor (value repeated exactly)");
             drop[i] = bad_speed[i] || bad_thrust[i] || stuck[i];
         }
-        // Gaps, on the rows that remain.
-        std::vector<std::size_t> rows, cuts; // cuts: row indices where a new part starts
-        for (std::size_t i = 0; i < n; ++i)
-            if (!drop[i]) rows.push_back(i);
+        // Gaps in the record itself (an excluded stretch is not a gap: its thrust was measured).
+        std::vector<std::size_t> cuts; // row indices where a new part starts
         std::vector<double> steps;
-        for (std::size_t q = 1; q < rows.size(); ++q) steps.push_back(run.t[rows[q]] - run.t[rows[q - 1]]);
+        for (std::size_t i = 1; i < n; ++i) steps.push_back(run.t[i] - run.t[i - 1]);
         const double median_step = detail::median_of(steps);
-        for (std::size_t q = 1; q < rows.size(); ++q) {
-            const double dt = run.t[rows[q]] - run.t[rows[q - 1]];
+        for (std::size_t i = 1; i < n; ++i) {
+            const double dt = run.t[i] - run.t[i - 1];
             if (dt > 10 * median_step) {
-                cuts.push_back(rows[q]);
-                note(run, rows[q - 1], "t", dt,
+                cuts.push_back(i);
+                note(run, i - 1, "t", dt,
                      "gap of " + detail::fmt_g(dt) + " s (" + detail::fmt_g(dt / median_step) +
                          " median steps) after this sample: the run is split here", false);
             }
