@@ -5,8 +5,8 @@
 // residual is what the model could not predict. With a single run the in-sample residual is used.
 #pragma once
 
-#include <sectan/diagnosis/fit.hpp>
-#include <sectan/diagnosis/noise.hpp>
+#include <sectan/diagnosis/fit/fit.hpp>
+#include <sectan/diagnosis/data/noise.hpp>
 
 #include <cmath>
 #include <limits>
@@ -29,6 +29,11 @@ struct candidate_result {
     std::vector<double> heldout_run_rms;
     std::size_t residual_spans = 0; ///< significant spans left by the full fit (in sample)
     bool heldout_is_in_sample = false;
+};
+
+/// An effect left out of the ranking, and why (a column the data lacks, a constant channel...).
+struct skipped_effect {
+    std::string id, reason;
 };
 
 /// gap = sqrt(max(rms^2 - sigma^2, 0)).
