@@ -16,6 +16,8 @@ option(SECTAN_BUILD_BENCHMARKS "Build the benchmarks (needs Google Benchmark)" $
 option(SECTAN_BUILD_TOOLS "Build sectan::diagnosis and the CLI tools (needs Ceres, nlohmann-json, CLI11)"
     ${PROJECT_IS_TOP_LEVEL})
 option(SECTAN_WITH_CVODE "Provide sectan::cvode when SUNDIALS is found" ON)
+# sectan::diagnosis without the CLI tools (the Python package's diagnosis module asks for this).
+option(SECTAN_WITH_DIAGNOSIS "Provide sectan::diagnosis when Ceres and nlohmann-json are found, even without SECTAN_BUILD_TOOLS" OFF)
 option(SECTAN_INSTALL "Generate the install rules" ${PROJECT_IS_TOP_LEVEL})
 option(SECTAN_HEADER_CHECK "With the tests: check that every public header compiles on its own" ON)
 option(SECTAN_WERROR "Treat warnings in sectan's own tests, examples, benchmarks and tools as errors" OFF)
@@ -34,7 +36,7 @@ target_link_libraries(sectan INTERFACE Eigen3::Eigen)
 # --- optional components ----------------------------------------------------------------------
 include(sectan_components)
 sectan_add_cvode_component()
-if(SECTAN_BUILD_TOOLS)
+if(SECTAN_BUILD_TOOLS OR SECTAN_WITH_DIAGNOSIS)
     sectan_add_diagnosis_component()
 endif()
 

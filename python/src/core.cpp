@@ -1,0 +1,501 @@
+// sectan._core: the core library in Python (nanobind). Python-facing names and docstrings here;
+// the package (python/sectan/__init__.py) re-exports them. Every call into the engine runs with
+// the GIL released; a Python callable used as forcing is resampled once, and only its calls
+// take the GIL back.
+#include <sectan/fleet.hpp>
+#include <sectan/local_models.hpp>
+#include <sectan/sectan.hpp>
+#include <sectan/stepper.hpp>
+
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/pair.h>
+#include <nanobind/stl/shared_ptr.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/tuple.h>
+#include <nanobind/stl/vector.h>
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <sstream>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <variant>
+#include <vector>
+
+namespace nb = nanobind;
+using namespace nb::literals;
+
+namespace {
+
+using power_law = sectan::power_law<double>;
+using signed_power_law = sectan::signed_power_law<double>;
+using power_sum = sectan::power_sum<double>;
+namespace fc = sectan::forcing;
+
+using in_array = nb::ndarray<const double, nb::c_contig, nb::device::cpu>;
+using out_array = nb::ndarray<nb::numpy, double>;
+
+/// A numpy array of the given shape that owns `data` (allocated with new[]).
+out_array owned(double* data, std::vector<std::size_t> shape) {
+    nb::capsule owner(data, [](void* p) noexcept { delete[] static_cast<double*>(p); });
+    return out_array(data, shape.size(), shape.data(), owner);
+}
+std::vector<std::size_t> shape_of(const in_array& a) {
+    std::vector<std::size_t> s(a.ndim());
+    for (std::size_t i = 0; i < a.ndim(); ++i) s[i] = a.shape(i);
+    return s;
+}
+std::string repr_number(double x) {
+    std::ostringstream o;
+    o.precision(17);
+    o << x;
+    return o.str();
+}
+
+// ---- resistances and forcings: dispatch from a Python object to the C++ type --------------------
+template <class Fn>
+decltype(auto) with_resistance(nb::handle r, Fn&& fn) {
+    if (nb::isinstance<power_law>(r)) return fn(nb::cast<const power_law&>(r));
+    if (nb::isinstance<signed_power_law>(r)) return fn(nb::cast<const signed_power_law&>(r));
+    if (nb::isinstance<power_sum>(r)) return fn(nb::cast<const power_sum&>(r));
+    throw nb::type_error("resistance must be sectan.PowerLaw, sectan.SignedPowerLaw or sectan.PowerSum");
+}
+
+// ---- solution: one Python class over the solutions of every forcing type ------------------------
+struct solution_api {
+    virtual ~solution_api() = default;
+    virtual double eval(sectan::bound b, double t) const = 0;
+    virtual void eval_many(sectan::bound b, const double* ts, std::size_t n, double* out) const = 0;
+    virtual double t0() const = 0;
+    virtual double t_end() const = 0;
+    virtual double max_width() const = 0;
+    virtual std::size_t segments(sectan::bound b) const = 0;
+    virtual std::size_t switches() const = 0;
+    virtual std::vector<sectan::local_model<double>> local_models() const = 0;
+};
+template <class F>
+struct solution_of final : solution_api {
+    explicit solution_of(sectan::solution<double, F> s) : sol(std::move(s)) {}
+    double eval(sectan::bound b, double t) const override { return b == sectan::bound::lower ? sol.lower(t) : sol.upper(t); }
+    void eval_many(sectan::bound b, const double* ts, std::size_t n, double* out) const override {
+        const Eigen::Map<const Eigen::ArrayXd> in(ts, static_cast<Eigen::Index>(n));
+        Eigen::Map<Eigen::ArrayXd>(out, static_cast<Eigen::Index>(n)) = b == sectan::bound::lower ? sol.lower(in) : sol.upper(in);
+    }
+    double t0() const override { return sol.t0(); }
+    double t_end() const override { return sol.t_end(); }
+    double max_width() const override { return sol.max_width(); }
+    std::size_t segments(sectan::bound b) const override { return sol.segments(b).size(); }
+    std::size_t switches() const override { return sol.switches().size(); }
+    std::vector<sectan::local_model<double>> local_models() const override { return sectan::local_models(sol); }
+    sectan::solution<double, F> sol;
+};
+struct py_solution {
+    std::shared_ptr<const solution_api> s;
+};
+template <class F>
+py_solution wrap(sectan::solution<double, F>&& s) {
+    return {std::make_shared<const solution_of<F>>(std::move(s))};
+}
+
+py_solution solve_py(nb::handle r, nb::handle f, double t0, double y0, double t_end, const sectan::options& o) {
+    return with_resistance(r, [&](const auto& res) -> py_solution {
+        auto run = [&](const auto& model) {
+            nb::gil_scoped_release release;
+            return wrap(sectan::solve(res, model, t0, y0, t_end, o));
+        };
+        if (nb::isinstance<fc::constant<double>>(f)) return run(nb::cast<const fc::constant<double>&>(f));
+        if (nb::isinstance<fc::polynomial<double>>(f)) return run(nb::cast<const fc::polynomial<double>&>(f));
+        if (nb::isinstance<fc::piecewise_constant<double>>(f)) return run(nb::cast<const fc::piecewise_constant<double>&>(f));
+        if (nb::isinstance<fc::piecewise_linear<double>>(f)) return run(nb::cast<const fc::piecewise_linear<double>&>(f));
+        if (nb::isinstance<fc::sinusoid<double>>(f)) return run(nb::cast<const fc::sinusoid<double>&>(f));
+        if (PyFloat_Check(f.ptr()) || PyLong_Check(f.ptr())) return run(fc::constant<double>{nb::cast<double>(f)});
+        if (!PyCallable_Check(f.ptr()))
+            throw nb::type_error("forcing must be a sectan.forcing model, a number or a callable float(float)");
+        // A Python callable: resampled by solve (forcing::sampled); only its calls hold the GIL.
+        nb::object fn = nb::borrow(f);
+        auto call = [&fn](double t) {
+            nb::gil_scoped_acquire gil;
+            return nb::cast<double>(fn(t));
+        };
+        return run(call);
+    });
+}
+
+out_array eval_array(const py_solution& s, sectan::bound b, const in_array& ts) {
+    const std::size_t n = ts.size();
+    auto* out = new double[n];
+    out_array result = owned(out, shape_of(ts));
+    {
+        nb::gil_scoped_release release;
+        s.s->eval_many(b, ts.data(), n, out);
+    }
+    return result;
+}
+
+// ---- stepper and fleet over every resistance ------------------------------------------------------
+template <template <class, class> class Front>
+using front_of = std::variant<Front<double, power_law>, Front<double, signed_power_law>, Front<double, power_sum>>;
+
+struct py_stepper {
+    front_of<sectan::stepper> s;
+};
+py_stepper make_stepper(nb::handle r, double y0, const sectan::options& o, double t0) {
+    return with_resistance(r, [&](const auto& res) {
+        using R = std::decay_t<decltype(res)>;
+        return py_stepper{sectan::stepper<double, R>(res, y0, o, t0)};
+    });
+}
+
+struct py_fleet {
+    front_of<sectan::fleet> f;
+    Eigen::ArrayXd force; // the forcing of a step, copied from numpy (keeps its capacity)
+};
+Eigen::ArrayXd to_eigen(const in_array& a) {
+    return Eigen::Map<const Eigen::ArrayXd>(a.data(), static_cast<Eigen::Index>(a.size()));
+}
+out_array from_eigen(const Eigen::ArrayXd& a) {
+    auto* out = new double[static_cast<std::size_t>(a.size())];
+    Eigen::Map<Eigen::ArrayXd>(out, a.size()) = a;
+    return owned(out, {static_cast<std::size_t>(a.size())});
+}
+
+// ---- pickling helpers -------------------------------------------------------------------------------
+using options_state = std::tuple<std::optional<double>, std::vector<double>, std::optional<double>, std::optional<double>, double,
+                                 std::size_t, std::size_t, int>;
+
+const char* curvature_name(sectan::curvature c) {
+    switch (c) {
+    case sectan::curvature::convex: return "convex";
+    case sectan::curvature::concave: return "concave";
+    case sectan::curvature::linear: return "linear";
+    default: return "mixed";
+    }
+}
+
+nb::dict local_model_dict(const sectan::local_model<double>& m) {
+    nb::dict d;
+    d["lo"] = m.lo;
+    d["hi"] = m.hi;
+    d["a"] = m.a;
+    d["b"] = m.secant;
+    d["B"] = m.tangent;
+    d["above"] = m.above;
+    d["below"] = m.below;
+    d["width"] = m.width;
+    d["curvature"] = curvature_name(m.kind);
+    return d;
+}
+
+} // namespace
+
+NB_MODULE(_core, m) {
+    m.doc() = "sectan core: guaranteed brackets lower(t) <= y(t) <= upper(t) for y' + R(y) = F(t)";
+
+    // ---- errors: the C++ hierarchy (sectan/error.hpp) as Python exceptions
+    static nb::exception<sectan::curvature_error> curvature_exc(m, "CurvatureError", PyExc_ValueError);
+    static nb::exception<sectan::invalid_argument> invalid_exc(m, "InvalidArgument", PyExc_ValueError);
+    static nb::exception<sectan::forcing_error> forcing_exc(m, "ForcingError", PyExc_RuntimeError);
+    static nb::exception<sectan::domain_error> domain_exc(m, "DomainError", PyExc_RuntimeError);
+    static nb::exception<sectan::blow_up_error> blow_up_exc(m, "BlowUpError", PyExc_RuntimeError);
+    static nb::exception<sectan::solver_error> solver_exc(m, "SolverError", PyExc_RuntimeError);
+    static nb::exception<sectan::input_error> input_exc(m, "InputError", PyExc_RuntimeError);
+
+    // ---- options
+    nb::class_<sectan::options>(m, "Options",
+                                "How to partition y: width_tol (adaptive) or edges (explicit), not both; neither means "
+                                "width_tol = 1e-6. Safety limits turn a blow-up or endless switching into an error.")
+        .def(
+            "__init__",
+            [](sectan::options* o, std::optional<double> width_tol, std::vector<double> edges, std::optional<double> anchor,
+               std::optional<double> horizon, double forcing_tol, std::size_t max_intervals, std::size_t max_segments,
+               int max_refinements) {
+                new (o) sectan::options{width_tol, std::move(edges), anchor, horizon, forcing_tol, max_intervals, max_segments, max_refinements};
+            },
+            nb::kw_only(), "width_tol"_a = nb::none(), "edges"_a = std::vector<double>{}, "anchor"_a = nb::none(),
+            "horizon"_a = nb::none(), "forcing_tol"_a = 0.0, "max_intervals"_a = std::size_t(1'000'000),
+            "max_segments"_a = std::size_t(50'000'000), "max_refinements"_a = 10)
+        .def_rw("width_tol", &sectan::options::width_tol, "adaptive mode: upper - lower <= width_tol on [t0, t_end]")
+        .def_rw("edges", &sectan::options::edges, "explicit mode: strictly increasing edges of the sub-intervals")
+        .def_rw("anchor", &sectan::options::anchor, "where the adaptive partition starts (default: y0)")
+        .def_rw("horizon", &sectan::options::horizon, "time scale of the strip measure (default: t_end - t0; 3600 s for a stepper)")
+        .def_rw("forcing_tol", &sectan::options::forcing_tol, "band allowed when a callable is resampled (0: from width_tol)")
+        .def_rw("max_intervals", &sectan::options::max_intervals)
+        .def_rw("max_segments", &sectan::options::max_segments)
+        .def_rw("max_refinements", &sectan::options::max_refinements)
+        .def("__getstate__", [](const sectan::options& o) {
+            return options_state{o.width_tol, o.edges, o.anchor, o.horizon, o.forcing_tol, o.max_intervals, o.max_segments, o.max_refinements};
+        })
+        .def("__setstate__", [](sectan::options& o, const options_state& s) {
+            new (&o) sectan::options{std::get<0>(s), std::get<1>(s), std::get<2>(s), std::get<3>(s),
+                                     std::get<4>(s), std::get<5>(s), std::get<6>(s), std::get<7>(s)};
+        })
+        .def("__repr__", [](const sectan::options& o) {
+            std::string s = "Options(";
+            if (o.width_tol) s += "width_tol=" + repr_number(*o.width_tol);
+            if (!o.edges.empty()) s += std::string(o.width_tol ? ", " : "") + "edges=[" + std::to_string(o.edges.size()) + " edges]";
+            return s + ")";
+        });
+
+    // ---- resistances
+    nb::class_<power_law>(m, "PowerLaw", "R(y) = d * y**l (l != 0, 1; for non-integer l defined for y >= 0)")
+        .def(nb::init<double, double>(), "d"_a, "l"_a)
+        .def_rw("d", &power_law::d)
+        .def_rw("l", &power_law::l)
+        .def("value", &power_law::value, "y"_a)
+        .def("derivative", &power_law::derivative, "y"_a)
+        .def("__getstate__", [](const power_law& r) { return std::make_pair(r.d, r.l); })
+        .def("__setstate__", [](power_law& r, std::pair<double, double> s) { new (&r) power_law{s.first, s.second}; })
+        .def("__repr__", [](const power_law& r) { return "PowerLaw(" + repr_number(r.d) + ", " + repr_number(r.l) + ")"; });
+    nb::class_<signed_power_law>(m, "SignedPowerLaw", "R(y) = d * |y|**l * sign(y): opposes motion astern too (l > 0, l != 1)")
+        .def(nb::init<double, double>(), "d"_a, "l"_a)
+        .def_rw("d", &signed_power_law::d)
+        .def_rw("l", &signed_power_law::l)
+        .def("value", &signed_power_law::value, "y"_a)
+        .def("derivative", &signed_power_law::derivative, "y"_a)
+        .def("__getstate__", [](const signed_power_law& r) { return std::make_pair(r.d, r.l); })
+        .def("__setstate__", [](signed_power_law& r, std::pair<double, double> s) { new (&r) signed_power_law{s.first, s.second}; })
+        .def("__repr__", [](const signed_power_law& r) { return "SignedPowerLaw(" + repr_number(r.d) + ", " + repr_number(r.l) + ")"; });
+    using terms_list = std::vector<std::pair<double, double>>;
+    auto to_terms = [](const terms_list& t) {
+        std::vector<sectan::power_term<double>> out;
+        for (auto [c, p] : t) out.push_back({c, p});
+        return out;
+    };
+    auto from_terms = [](const power_sum& r) {
+        terms_list out;
+        for (const auto& t : r.terms()) out.emplace_back(t.c, t.p);
+        return out;
+    };
+    nb::class_<power_sum>(m, "PowerSum", "R(y) = sum c_i * y**p_i from [(c_i, p_i), ...]; inflection points become edges")
+        .def("__init__", [to_terms](power_sum* r, const terms_list& t) { new (r) power_sum(to_terms(t)); }, "terms"_a)
+        .def_prop_ro("terms", from_terms)
+        .def("value", &power_sum::value, "y"_a)
+        .def("derivative", &power_sum::derivative, "y"_a)
+        .def("__getstate__", [from_terms](const power_sum& r) { return std::make_tuple(from_terms(r)); })
+        .def("__setstate__", [to_terms](power_sum& r, const std::tuple<terms_list>& s) { new (&r) power_sum(to_terms(std::get<0>(s))); })
+        .def("__repr__", [from_terms](const power_sum& r) {
+            std::string s = "PowerSum([";
+            for (auto [c, p] : from_terms(r)) s += (s.back() == '[' ? "(" : ", (") + repr_number(c) + ", " + repr_number(p) + ")";
+            return s + "])";
+        });
+
+    // ---- forcing models
+    nb::module_ fm = m.def_submodule("forcing", "Closed-form forcing models F(t) (exact convolutions, certified brackets)");
+    using constant = fc::constant<double>;
+    using polynomial = fc::polynomial<double>;
+    using pw_constant = fc::piecewise_constant<double>;
+    using pw_linear = fc::piecewise_linear<double>;
+    using sinusoid = fc::sinusoid<double>;
+    nb::class_<constant>(fm, "Constant", "F(t) = value")
+        .def("__init__", [](constant* c, double v) { new (c) constant{v}; }, "value"_a)
+        .def_rw("value", &constant::value)
+        .def("__call__", [](const constant& c, double t) { return c(t); }, "t"_a)
+        .def("__getstate__", [](const constant& c) { return std::make_tuple(c.value); })
+        .def("__setstate__", [](constant& c, std::tuple<double> s) { new (&c) constant{std::get<0>(s)}; })
+        .def("__repr__", [](const constant& c) { return "Constant(" + repr_number(c.value) + ")"; });
+    nb::class_<polynomial>(fm, "Polynomial", "F(t) = sum_k coeffs[k] * (t - t_ref)**k")
+        .def("__init__", [](polynomial* p, std::vector<double> c, double t_ref) { new (p) polynomial{std::move(c), t_ref}; }, "coeffs"_a,
+             "t_ref"_a = 0.0)
+        .def_rw("coeffs", &polynomial::coeffs)
+        .def_rw("t_ref", &polynomial::t_ref)
+        .def("__call__", [](const polynomial& p, double t) { return p(t); }, "t"_a)
+        .def("__getstate__", [](const polynomial& p) { return std::make_tuple(p.coeffs, p.t_ref); })
+        .def("__setstate__", [](polynomial& p, std::tuple<std::vector<double>, double> s) { new (&p) polynomial{std::get<0>(s), std::get<1>(s)}; })
+        .def("__repr__", [](const polynomial& p) { return "Polynomial(" + std::to_string(p.coeffs.size()) + " coefficients)"; });
+    nb::class_<pw_constant>(fm, "PiecewiseConstant",
+                            "Engine orders: values[i] on [times[i], times[i+1]); values[0] before times[0], the last after")
+        .def("__init__", [](pw_constant* p, std::vector<double> t, std::vector<double> v) { new (p) pw_constant{std::move(t), std::move(v)}; },
+             "times"_a, "values"_a)
+        .def_rw("times", &pw_constant::times)
+        .def_rw("values", &pw_constant::values)
+        .def("__call__", [](const pw_constant& p, double t) { return p(t); }, "t"_a)
+        .def("__getstate__", [](const pw_constant& p) { return std::make_tuple(p.times, p.values); })
+        .def("__setstate__", [](pw_constant& p, std::tuple<std::vector<double>, std::vector<double>> s) {
+            new (&p) pw_constant{std::get<0>(s), std::get<1>(s)};
+        });
+    nb::class_<pw_linear>(fm, "PiecewiseLinear", "Sampled thrust: linear between (times[i], values[i]); end values held outside")
+        .def("__init__", [](pw_linear* p, std::vector<double> t, std::vector<double> v) { new (p) pw_linear{std::move(t), std::move(v)}; },
+             "times"_a, "values"_a)
+        .def_rw("times", &pw_linear::times)
+        .def_rw("values", &pw_linear::values)
+        .def("__call__", [](const pw_linear& p, double t) { return p(t); }, "t"_a)
+        .def("__getstate__", [](const pw_linear& p) { return std::make_tuple(p.times, p.values); })
+        .def("__setstate__", [](pw_linear& p, std::tuple<std::vector<double>, std::vector<double>> s) {
+            new (&p) pw_linear{std::get<0>(s), std::get<1>(s)};
+        });
+    nb::class_<sinusoid>(fm, "Sinusoid", "F(t) = amplitude * sin(omega * t + phase)")
+        .def("__init__", [](sinusoid* s, double a, double w, double p) { new (s) sinusoid{a, w, p}; }, "amplitude"_a, "omega"_a,
+             "phase"_a = 0.0)
+        .def_rw("amplitude", &sinusoid::amplitude)
+        .def_rw("omega", &sinusoid::omega)
+        .def_rw("phase", &sinusoid::phase)
+        .def("__call__", [](const sinusoid& s, double t) { return s(t); }, "t"_a)
+        .def("__getstate__", [](const sinusoid& s) { return std::make_tuple(s.amplitude, s.omega, s.phase); })
+        .def("__setstate__", [](sinusoid& s, std::tuple<double, double, double> st) {
+            new (&s) sinusoid{std::get<0>(st), std::get<1>(st), std::get<2>(st)};
+        });
+
+    // ---- solve and solution
+    nb::class_<py_solution>(m, "Solution",
+                            "A solved bracket: lower(t) <= y(t) <= upper(t) on [t0, t_end]. lower/upper/mid/width take a float "
+                            "(returning a float) or an array of any shape (returning a numpy array of that shape).")
+        .def("lower", [](const py_solution& s, double t) { return s.s->eval(sectan::bound::lower, t); }, "t"_a)
+        .def("lower", [](const py_solution& s, const in_array& ts) { return eval_array(s, sectan::bound::lower, ts); }, "t"_a)
+        .def("upper", [](const py_solution& s, double t) { return s.s->eval(sectan::bound::upper, t); }, "t"_a)
+        .def("upper", [](const py_solution& s, const in_array& ts) { return eval_array(s, sectan::bound::upper, ts); }, "t"_a)
+        .def("bounds", [](const py_solution& s, const in_array& ts) {
+            const std::size_t n = ts.size();
+            auto* out = new double[2 * n];
+            std::vector<std::size_t> shape{n, 2};
+            out_array result = owned(out, shape);
+            {
+                nb::gil_scoped_release release;
+                std::vector<double> lo(n), hi(n);
+                s.s->eval_many(sectan::bound::lower, ts.data(), n, lo.data());
+                s.s->eval_many(sectan::bound::upper, ts.data(), n, hi.data());
+                for (std::size_t i = 0; i < n; ++i) out[2 * i] = lo[i], out[2 * i + 1] = hi[i];
+            }
+            return result;
+        }, "t"_a, "(n, 2) array of lower, upper at the times of a 1-D array")
+        .def_prop_ro("t0", [](const py_solution& s) { return s.s->t0(); })
+        .def_prop_ro("t_end", [](const py_solution& s) { return s.s->t_end(); })
+        .def_prop_ro("max_width", [](const py_solution& s) { return s.s->max_width(); },
+                     "a certified bound on max over [t0, t_end] of upper(t) - lower(t)")
+        .def_prop_ro("segments", [](const py_solution& s) {
+            return std::make_pair(s.s->segments(sectan::bound::lower), s.s->segments(sectan::bound::upper));
+        }, "number of closed-form segments of (lower, upper)")
+        .def_prop_ro("switches", [](const py_solution& s) { return s.s->switches(); }, "number of switching events of both bounds")
+        .def("local_models", [](const py_solution& s) {
+            nb::list out;
+            for (const auto& lm : s.s->local_models()) out.append(local_model_dict(lm));
+            return out;
+        }, "the partition's bands in increasing y: lo, hi, a, b (secant), B (tangent), above, below, width, curvature")
+        .def("takagi_sugeno", [](const py_solution& s) { return sectan::takagi_sugeno<double>(s.s->local_models()); },
+             "the bands as a Takagi-Sugeno fuzzy model (sectan.TakagiSugeno)");
+
+    using ts_model = sectan::takagi_sugeno<double>;
+    nb::class_<ts_model>(m, "TakagiSugeno",
+                         "The bands' local models blended by triangular memberships (peaks at the band centres, feet at the "
+                         "neighbouring centres, shoulders at the ends): G(y) = sum_k mu_k(y) (a_k y + (above_k + below_k)/2). "
+                         "While G stays between each band's lines on the speeds visited, the speed of z' = F - G(z) stays in "
+                         "the bracket (containment() checks that condition).")
+        .def_prop_ro("bands", [](const ts_model& t) {
+            nb::list out;
+            for (const auto& lm : t.bands()) out.append(local_model_dict(lm));
+            return out;
+        })
+        .def_prop_ro("centres", &ts_model::centres)
+        .def("membership", &ts_model::membership, "k"_a, "y"_a, "mu_k(y)")
+        .def("resistance", [](const ts_model& t, double y) { return t.resistance(y); }, "y"_a, "the blend G(y)")
+        .def("resistance", [](const ts_model& t, const in_array& ys) {
+            auto* out = new double[ys.size()];
+            out_array result = owned(out, shape_of(ys));
+            for (std::size_t i = 0; i < ys.size(); ++i) out[i] = t.resistance(ys.data()[i]);
+            return result;
+        }, "y"_a)
+        .def("excess", &ts_model::excess, "y"_a, "how far G leaves band_of(y)'s strip at y (<= 0 inside)")
+        .def("containment", &ts_model::containment, "y_lo"_a, "y_hi"_a, "samples"_a = 64,
+             "the largest excess on samples points per band of [y_lo, y_hi] (<= 0: the condition holds)")
+        .def("to_json", &ts_model::to_json, "the model as JSON, schema sectan.takagi_sugeno/1");
+
+    m.def("solve", &solve_py, "resistance"_a, "forcing"_a, "t0"_a, "y0"_a, "t_end"_a, "options"_a = sectan::options{},
+          "Solves y' + R(y) = F(t), y(t0) = y0 on [t0, t_end] as a guaranteed bracket. forcing: a sectan.forcing model, "
+          "a number, or a callable float(float) (resampled into cubic pieces with an error band; called with the GIL).");
+
+    // ---- stepper
+    nb::enum_<sectan::fleet_layout>(m, "FleetLayout")
+        .value("automatic", sectan::fleet_layout::automatic)
+        .value("per_ship", sectan::fleet_layout::per_ship)
+        .value("per_cell", sectan::fleet_layout::per_cell);
+
+    nb::class_<py_stepper>(m, "Stepper",
+                           "The bracket as a state a fixed-step simulator advances: step(dt, F) holds F over the step "
+                           "(three multiply-adds while no edge is crossed).")
+        .def("__init__",
+             [](py_stepper* s, nb::handle r, double y0, const sectan::options& o, double t0) { new (s) py_stepper(make_stepper(r, y0, o, t0)); },
+             "resistance"_a, "y0"_a, "options"_a = sectan::options{}, "t0"_a = 0.0)
+        .def("step", [](py_stepper& s, double dt, double force) {
+            std::visit([&](auto& st) { st.step(dt, force); }, s.s);
+        }, "dt"_a, "force"_a, "advances by dt with the forcing held constant")
+        .def("step", [](py_stepper& s, double dt, double f_start, double f_end) {
+            std::visit([&](auto& st) { st.step(dt, f_start, f_end); }, s.s);
+        }, "dt"_a, "f_start"_a, "f_end"_a, "advances by dt with the forcing linear from f_start to f_end")
+        .def("run", [](py_stepper& s, double dt, const in_array& forces) {
+            if (forces.ndim() != 1) throw nb::value_error("run: forces must be a 1-D array");
+            const std::size_t n = forces.size();
+            auto* out = new double[2 * n];
+            out_array result = owned(out, {n, 2});
+            {
+                nb::gil_scoped_release release;
+                const double* f = forces.data();
+                std::visit([&](auto& st) {
+                    for (std::size_t i = 0; i < n; ++i) {
+                        st.step(dt, f[i]);
+                        out[2 * i] = st.lower();
+                        out[2 * i + 1] = st.upper();
+                    }
+                }, s.s);
+            }
+            return result;
+        }, "dt"_a, "forces"_a, "steps len(forces) times by dt, forces[i] held over step i: (n, 2) array of lower, upper after each step")
+        .def_prop_ro("time", [](const py_stepper& s) { return std::visit([](const auto& st) { return st.time(); }, s.s); })
+        .def_prop_ro("lower", [](const py_stepper& s) { return std::visit([](const auto& st) { return st.lower(); }, s.s); })
+        .def_prop_ro("upper", [](const py_stepper& s) { return std::visit([](const auto& st) { return st.upper(); }, s.s); })
+        .def_prop_ro("mid", [](const py_stepper& s) { return std::visit([](const auto& st) { return st.mid(); }, s.s); })
+        .def_prop_ro("width", [](const py_stepper& s) { return std::visit([](const auto& st) { return st.width(); }, s.s); })
+        .def_prop_ro("intervals", [](const py_stepper& s) { return std::visit([](const auto& st) { return st.intervals(); }, s.s); })
+        .def("prebuild", [](py_stepper& s, double lo, double hi) { std::visit([&](auto& st) { st.prebuild(lo, hi); }, s.s); }, "y_lo"_a,
+             "y_hi"_a, "creates the sub-intervals covering [y_lo, y_hi] now")
+        .def("copy", [](const py_stepper& s) { return py_stepper{s.s}; }, "an independent copy (sharing the append-only partition)")
+        .def("__copy__", [](const py_stepper& s) { return py_stepper{s.s}; });
+
+    // ---- fleet
+    nb::class_<py_fleet>(m, "Fleet", "N ships of one hull stepped at once (numpy arrays); ship i's bounds equal a Stepper's bit for bit")
+        .def("__init__",
+             [](py_fleet* f, nb::handle r, const in_array& y0, const sectan::options& o, double t0, sectan::fleet_layout layout) {
+                 if (y0.ndim() != 1) throw nb::value_error("Fleet: y0 must be a 1-D array");
+                 const Eigen::ArrayXd y = to_eigen(y0);
+                 new (f) py_fleet{with_resistance(r, [&](const auto& res) {
+                     using R = std::decay_t<decltype(res)>;
+                     return front_of<sectan::fleet>(std::in_place_type<sectan::fleet<double, R>>, res, y, o, t0, layout);
+                 }), Eigen::ArrayXd()};
+             },
+             "resistance"_a, "y0"_a, "options"_a = sectan::options{}, "t0"_a = 0.0, "layout"_a = sectan::fleet_layout::automatic)
+        .def("step", [](py_fleet& f, double dt, const in_array& force) {
+            if (force.ndim() != 1) throw nb::value_error("Fleet.step: force must be a 1-D array");
+            f.force = to_eigen(force);
+            nb::gil_scoped_release release;
+            std::visit([&](auto& fl) { fl.step(dt, f.force); }, f.f);
+        }, "dt"_a, "force"_a, "advances every ship by dt, force[i] held over the step for ship i")
+        .def("run", [](py_fleet& f, double dt, const in_array& forces) {
+            if (forces.ndim() != 2) throw nb::value_error("Fleet.run: forces must be a (steps, ships) array");
+            const std::size_t steps = forces.shape(0), n = forces.shape(1);
+            auto* out = new double[2 * steps * n];
+            out_array result = owned(out, {steps, 2, n});
+            {
+                nb::gil_scoped_release release;
+                std::visit([&](auto& fl) {
+                    for (std::size_t k = 0; k < steps; ++k) {
+                        f.force = Eigen::Map<const Eigen::ArrayXd>(forces.data() + k * n, static_cast<Eigen::Index>(n));
+                        fl.step(dt, f.force);
+                        Eigen::Map<Eigen::ArrayXd>(out + 2 * k * n, static_cast<Eigen::Index>(n)) = fl.lower();
+                        Eigen::Map<Eigen::ArrayXd>(out + (2 * k + 1) * n, static_cast<Eigen::Index>(n)) = fl.upper();
+                    }
+                }, f.f);
+            }
+            return result;
+        }, "dt"_a, "forces"_a, "steps once per row of a (steps, ships) array: (steps, 2, ships) array of lower, upper")
+        .def_prop_ro("time", [](const py_fleet& f) { return std::visit([](const auto& fl) { return fl.time(); }, f.f); })
+        .def_prop_ro("lower", [](const py_fleet& f) { return std::visit([](const auto& fl) { return from_eigen(fl.lower()); }, f.f); }, nb::rv_policy::move)
+        .def_prop_ro("upper", [](const py_fleet& f) { return std::visit([](const auto& fl) { return from_eigen(fl.upper()); }, f.f); }, nb::rv_policy::move)
+        .def_prop_ro("mid", [](const py_fleet& f) { return std::visit([](const auto& fl) { return from_eigen(fl.mid()); }, f.f); }, nb::rv_policy::move)
+        .def_prop_ro("width", [](const py_fleet& f) { return std::visit([](const auto& fl) { return from_eigen(fl.width()); }, f.f); }, nb::rv_policy::move)
+        .def("__len__", [](const py_fleet& f) { return std::visit([](const auto& fl) { return static_cast<std::size_t>(fl.size()); }, f.f); })
+        .def_prop_ro("intervals", [](const py_fleet& f) { return std::visit([](const auto& fl) { return fl.intervals(); }, f.f); })
+        .def_prop_ro("layout", [](const py_fleet& f) { return std::visit([](const auto& fl) { return fl.layout(); }, f.f); })
+        .def("prebuild", [](py_fleet& f, double lo, double hi) { std::visit([&](auto& fl) { fl.prebuild(lo, hi); }, f.f); }, "y_lo"_a, "y_hi"_a);
+}
