@@ -184,8 +184,9 @@ def synth(
     try:
         _diagnosis.synth(target, effs, model_json, int(seed), int(runs), int(samples), dt, jitter, noise_white,
                          noise_ar1, ar1_time, wind)
-        # round_trip: the same doubles the C++ reader parses from this file
-        return pd.read_csv(target, float_precision="round_trip", dtype={"run": str})
+        # round trip: the same doubles the C++ reader parses from this file (pandas 3's default)
+        precision = {} if int(pd.__version__.split(".")[0]) >= 3 else {"float_precision": "round_trip"}
+        return pd.read_csv(target, dtype={"run": str}, **precision)
     finally:
         if tmp is not None:
             os.unlink(tmp)
