@@ -136,6 +136,29 @@ out_array eval_array(const py_solution& s, sectan::bound b, const in_array& ts) 
     return result;
 }
 
+/// A 1-D view of a vector (a Python list of times).
+in_array view(const std::vector<double>& v) {
+    const std::size_t shape[1] = {v.size()};
+    return in_array(v.data(), 1, shape, nb::handle());
+}
+/// As solution::mid and width (the same expressions, so the same bits).
+double mid_of(double lo, double hi) { return (lo + hi) / 2.0; }
+double width_of(double lo, double hi) { return hi - lo; }
+template <class Op>
+out_array combine(const py_solution& s, const in_array& ts, Op op) {
+    const std::size_t n = ts.size();
+    auto* out = new double[n];
+    out_array result = owned(out, shape_of(ts));
+    {
+        nb::gil_scoped_release release;
+        std::vector<double> hi(n);
+        s.s->eval_many(sectan::bound::lower, ts.data(), n, out);
+        s.s->eval_many(sectan::bound::upper, ts.data(), n, hi.data());
+        for (std::size_t i = 0; i < n; ++i) out[i] = op(out[i], hi[i]);
+    }
+    return result;
+}
+
 // ---- stepper and fleet over every resistance ------------------------------------------------------
 template <template <class, class> class Front>
 using front_of = std::variant<Front<double, power_law>, Front<double, signed_power_law>, Front<double, power_sum>>;
@@ -345,8 +368,16 @@ NB_MODULE(_core, m) {
                             "(returning a float) or an array of any shape (returning a numpy array of that shape).")
         .def("lower", [](const py_solution& s, double t) { return s.s->eval(sectan::bound::lower, t); }, "t"_a)
         .def("lower", [](const py_solution& s, const in_array& ts) { return eval_array(s, sectan::bound::lower, ts); }, "t"_a)
+        .def("lower", [](const py_solution& s, const std::vector<double>& ts) { return eval_array(s, sectan::bound::lower, view(ts)); }, "t"_a)
         .def("upper", [](const py_solution& s, double t) { return s.s->eval(sectan::bound::upper, t); }, "t"_a)
         .def("upper", [](const py_solution& s, const in_array& ts) { return eval_array(s, sectan::bound::upper, ts); }, "t"_a)
+        .def("upper", [](const py_solution& s, const std::vector<double>& ts) { return eval_array(s, sectan::bound::upper, view(ts)); }, "t"_a)
+        .def("mid", [](const py_solution& s, double t) { return mid_of(s.s->eval(sectan::bound::lower, t), s.s->eval(sectan::bound::upper, t)); }, "t"_a)
+        .def("mid", [](const py_solution& s, const in_array& ts) { return combine(s, ts, mid_of); }, "t"_a)
+        .def("mid", [](const py_solution& s, const std::vector<double>& ts) { return combine(s, view(ts), mid_of); }, "t"_a)
+        .def("width", [](const py_solution& s, double t) { return width_of(s.s->eval(sectan::bound::lower, t), s.s->eval(sectan::bound::upper, t)); }, "t"_a)
+        .def("width", [](const py_solution& s, const in_array& ts) { return combine(s, ts, width_of); }, "t"_a)
+        .def("width", [](const py_solution& s, const std::vector<double>& ts) { return combine(s, view(ts), width_of); }, "t"_a)
         .def("bounds", [](const py_solution& s, const in_array& ts) {
             const std::size_t n = ts.size();
             auto* out = new double[2 * n];

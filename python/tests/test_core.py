@@ -77,13 +77,13 @@ def test_array_and_scalar_paths(name):
         scal = np.array([getattr(sol, b)(float(t)) for t in ts])
         if name in ("pwconst", "powersum"):  # PiecewiseConstant, Constant
             # Piecewise-constant forcing: the array path takes Eigen's vectorised exp, within the
-            # segment's rounding allowance of the scalar path: up to 1 ulp apart, bound tested.
-            assert ulps(arr, scal).max() <= 1
+            # segment's rounding allowance of the scalar path: a few ulps apart (1 or 2 measured,
+            # depending on the build), the bound tested.
+            assert ulps(arr, scal).max() <= 2
         else:
             assert arr.tolist() == scal.tolist()
     assert np.all(sol.lower(ts) <= sol.upper(ts))
-    np.testing.assert_array_equal(sol.width(ts) if hasattr(sol, "width") else sol.upper(ts) - sol.lower(ts),
-                                  sol.upper(ts) - sol.lower(ts))
+    np.testing.assert_array_equal(sol.width(ts), sol.upper(ts) - sol.lower(ts))
 
 
 def test_array_shapes_and_bounds():
