@@ -12,6 +12,7 @@ packages=(
     libceres-dev nlohmann-json3-dev libcli11-dev  # sectan::diagnosis and the tools
     gnuplot-nox                         # figures
     chromium                            # browser test of the HTML report
+    python3-venv python3-dev            # the Python package (scripts/python-test.sh, pip install .)
 )
 
 missing=()
