@@ -45,22 +45,38 @@ def main():
     items = voyages(args.voyages)
     print(f"{len(items)} voyages synthesised in {time.perf_counter() - start:.1f} s")
 
-    start = time.perf_counter()
-    res = fleet.diagnose_voyages(items, client=args.scheduler, out_dir=args.out, progress=False)
-    dask_s = time.perf_counter() - start
-    os.makedirs(args.out, exist_ok=True)
-    res.to_csv(os.path.join(args.out, "verdicts.csv"), index=False)
-    print(res[["voyage", "status", "best", "shrink"]].to_string(index=False, max_rows=12))
-    print(fleet.summarise(res))
-    print(f"dask: {len(items)} voyages in {dask_s:.1f} s (cluster start and stop included)")
-
-    if args.compare:
+    if args.compare:  # first, so neither run has the machine warmer than the other
         start = time.perf_counter()
         with ProcessPoolExecutor(2) as pool:
             rows = [row for row, _ in pool.map(_one, items)]
         plain_s = time.perf_counter() - start
+        print(f"2 plain processes: {len(items)} voyages in {plain_s:.1f} s")
+
+    start = time.perf_counter()
+    if args.scheduler is None:  # the LocalCluster diagnose_voyages would start, timed on its own
+        from dask.distributed import Client, LocalCluster
+
+        cluster = LocalCluster(n_workers=os.cpu_count() or 1, threads_per_worker=1, processes=True,
+                               dashboard_address=None)
+        client = Client(cluster)
+    else:
+        cluster, client = None, args.scheduler
+    started_s = time.perf_counter() - start
+    start = time.perf_counter()
+    res = fleet.diagnose_voyages(items, client=client, out_dir=args.out, progress=False)
+    dask_s = time.perf_counter() - start
+    if cluster is not None:
+        client.close()
+        cluster.close()
+    os.makedirs(args.out, exist_ok=True)
+    res.to_csv(os.path.join(args.out, "verdicts.csv"), index=False)
+    print(res[["voyage", "status", "best", "shrink"]].to_string(index=False, max_rows=12))
+    print(fleet.summarise(res))
+    print(f"dask: {len(items)} voyages in {dask_s:.1f} s (+ {started_s:.1f} s to start the cluster)")
+    if args.compare:
         same = [r["status"] for r in rows] == res["status"].tolist()
-        print(f"2 plain processes: {plain_s:.1f} s; dask / plain = {dask_s / plain_s:.2f}; same verdicts: {same}")
+        print(f"dask / plain = {dask_s / plain_s:.2f} ({(dask_s + started_s) / plain_s:.2f} with the start); "
+              f"same verdicts: {same}")
 
 
 if __name__ == "__main__":

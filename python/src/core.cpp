@@ -213,6 +213,20 @@ nb::dict local_model_dict(const sectan::local_model<double>& m) {
     return d;
 }
 
+/// A forcing given by a table (times, values): PiecewiseConstant, PiecewiseLinear.
+template <class Table>
+void bind_table(nb::module_& fm, const char* name, const char* doc) {
+    using columns = std::tuple<std::vector<double>, std::vector<double>>;
+    nb::class_<Table>(fm, name, doc)
+        .def("__init__", [](Table* p, std::vector<double> t, std::vector<double> v) { new (p) Table{std::move(t), std::move(v)}; },
+             "times"_a, "values"_a)
+        .def_rw("times", &Table::times)
+        .def_rw("values", &Table::values)
+        .def("__call__", [](const Table& p, double t) { return p(t); }, "t"_a)
+        .def("__getstate__", [](const Table& p) { return columns{p.times, p.values}; })
+        .def("__setstate__", [](Table& p, const columns& s) { new (&p) Table{std::get<0>(s), std::get<1>(s)}; });
+}
+
 } // namespace
 
 NB_MODULE(_core, m) {
@@ -329,27 +343,9 @@ NB_MODULE(_core, m) {
         .def("__getstate__", [](const polynomial& p) { return std::make_tuple(p.coeffs, p.t_ref); })
         .def("__setstate__", [](polynomial& p, std::tuple<std::vector<double>, double> s) { new (&p) polynomial{std::get<0>(s), std::get<1>(s)}; })
         .def("__repr__", [](const polynomial& p) { return "Polynomial(" + std::to_string(p.coeffs.size()) + " coefficients)"; });
-    nb::class_<pw_constant>(fm, "PiecewiseConstant",
-                            "Engine orders: values[i] on [times[i], times[i+1]); values[0] before times[0], the last after")
-        .def("__init__", [](pw_constant* p, std::vector<double> t, std::vector<double> v) { new (p) pw_constant{std::move(t), std::move(v)}; },
-             "times"_a, "values"_a)
-        .def_rw("times", &pw_constant::times)
-        .def_rw("values", &pw_constant::values)
-        .def("__call__", [](const pw_constant& p, double t) { return p(t); }, "t"_a)
-        .def("__getstate__", [](const pw_constant& p) { return std::make_tuple(p.times, p.values); })
-        .def("__setstate__", [](pw_constant& p, std::tuple<std::vector<double>, std::vector<double>> s) {
-            new (&p) pw_constant{std::get<0>(s), std::get<1>(s)};
-        });
-    nb::class_<pw_linear>(fm, "PiecewiseLinear", "Sampled thrust: linear between (times[i], values[i]); end values held outside")
-        .def("__init__", [](pw_linear* p, std::vector<double> t, std::vector<double> v) { new (p) pw_linear{std::move(t), std::move(v)}; },
-             "times"_a, "values"_a)
-        .def_rw("times", &pw_linear::times)
-        .def_rw("values", &pw_linear::values)
-        .def("__call__", [](const pw_linear& p, double t) { return p(t); }, "t"_a)
-        .def("__getstate__", [](const pw_linear& p) { return std::make_tuple(p.times, p.values); })
-        .def("__setstate__", [](pw_linear& p, std::tuple<std::vector<double>, std::vector<double>> s) {
-            new (&p) pw_linear{std::get<0>(s), std::get<1>(s)};
-        });
+    bind_table<pw_constant>(fm, "PiecewiseConstant",
+                            "Engine orders: values[i] on [times[i], times[i+1]); values[0] before times[0], the last after");
+    bind_table<pw_linear>(fm, "PiecewiseLinear", "Sampled thrust: linear between (times[i], values[i]); end values held outside");
     nb::class_<sinusoid>(fm, "Sinusoid", "F(t) = amplitude * sin(omega * t + phase)")
         .def("__init__", [](sinusoid* s, double a, double w, double p) { new (s) sinusoid{a, w, p}; }, "amplitude"_a, "omega"_a,
              "phase"_a = 0.0)
