@@ -18,10 +18,12 @@
 // c_0, 1 above c_{n-1}), so the mu_k sum to 1 everywhere. Rule k's consequent is the band's mid
 // line a_k y + (above_k + below_k) / 2. When the blend G(y) lies between the band-wise lines,
 //   a_k y + below_k <= G(y) <= a_k y + above_k   for y in band k, on the speeds the motion visits,
-// the comparison theorem puts the speed of z' = F - G(z), z(t0) = y0 inside [lower(t), upper(t)]
-// (containment() checks that condition on a grid). It can fail where neighbouring strips differ
-// by more than about 2x in vertical height (a very uneven explicit partition), and beyond the
-// outermost bands, where the shoulders extend the outer lines past the cells the solve built.
+// the comparison theorem puts the speed of z' = F - G(z), z(t0) = y0 inside [lower(t), upper(t)].
+// This blend does not meet that condition: between a band's centre and its edge it mixes in the
+// neighbour's line, which departs from R by about R'' h^2 / 2 there while the strip is R'' h^2 / 8
+// high, so G leaves the strip inside every half band (containment() returns the largest excess
+// eps). The theory then bounds z by the bracket widened by eps / a (docs/python.md, "Local models";
+// python/tests/test_local_models.py checks that bound).
 #pragma once
 
 #include <sectan/concepts.hpp>
