@@ -213,6 +213,19 @@ nb::dict local_model_dict(const sectan::local_model<double>& m) {
     return d;
 }
 
+/// A resistance d * y^l (PowerLaw, SignedPowerLaw).
+template <class Power>
+void bind_power(nb::module_& m, const char* name, const char* doc) {
+    nb::class_<Power>(m, name, doc)
+        .def(nb::init<double, double>(), "d"_a, "l"_a)
+        .def_rw("d", &Power::d)
+        .def_rw("l", &Power::l)
+        .def("value", &Power::value, "y"_a)
+        .def("derivative", &Power::derivative, "y"_a)
+        .def("__getstate__", [](const Power& r) { return std::make_pair(r.d, r.l); })
+        .def("__setstate__", [](Power& r, std::pair<double, double> s) { new (&r) Power{s.first, s.second}; })
+        .def("__repr__", [name = std::string(name)](const Power& r) { return name + "(" + repr_number(r.d) + ", " + repr_number(r.l) + ")"; });
+}
 /// A forcing given by a table (times, values): PiecewiseConstant, PiecewiseLinear.
 template <class Table>
 void bind_table(nb::module_& fm, const char* name, const char* doc) {
@@ -278,24 +291,8 @@ NB_MODULE(_core, m) {
         });
 
     // ---- resistances
-    nb::class_<power_law>(m, "PowerLaw", "R(y) = d * y**l (l != 0, 1; for non-integer l defined for y >= 0)")
-        .def(nb::init<double, double>(), "d"_a, "l"_a)
-        .def_rw("d", &power_law::d)
-        .def_rw("l", &power_law::l)
-        .def("value", &power_law::value, "y"_a)
-        .def("derivative", &power_law::derivative, "y"_a)
-        .def("__getstate__", [](const power_law& r) { return std::make_pair(r.d, r.l); })
-        .def("__setstate__", [](power_law& r, std::pair<double, double> s) { new (&r) power_law{s.first, s.second}; })
-        .def("__repr__", [](const power_law& r) { return "PowerLaw(" + repr_number(r.d) + ", " + repr_number(r.l) + ")"; });
-    nb::class_<signed_power_law>(m, "SignedPowerLaw", "R(y) = d * |y|**l * sign(y): opposes motion astern too (l > 0, l != 1)")
-        .def(nb::init<double, double>(), "d"_a, "l"_a)
-        .def_rw("d", &signed_power_law::d)
-        .def_rw("l", &signed_power_law::l)
-        .def("value", &signed_power_law::value, "y"_a)
-        .def("derivative", &signed_power_law::derivative, "y"_a)
-        .def("__getstate__", [](const signed_power_law& r) { return std::make_pair(r.d, r.l); })
-        .def("__setstate__", [](signed_power_law& r, std::pair<double, double> s) { new (&r) signed_power_law{s.first, s.second}; })
-        .def("__repr__", [](const signed_power_law& r) { return "SignedPowerLaw(" + repr_number(r.d) + ", " + repr_number(r.l) + ")"; });
+    bind_power<power_law>(m, "PowerLaw", "R(y) = d * y**l (l != 0, 1; for non-integer l defined for y >= 0)");
+    bind_power<signed_power_law>(m, "SignedPowerLaw", "R(y) = d * |y|**l * sign(y): opposes motion astern too (l > 0, l != 1)");
     using terms_list = std::vector<std::pair<double, double>>;
     auto to_terms = [](const terms_list& t) {
         std::vector<sectan::power_term<double>> out;
