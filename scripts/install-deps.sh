@@ -13,6 +13,7 @@ packages=(
     libcsv-dev                          # sectan::diagnosis: the trial CSV reader
     gnuplot-nox                         # figures
     chromium                            # browser test of the HTML report
+    python3-venv python3-dev            # the Python package (scripts/python-test.sh, pip install .)
 )
 
 missing=()
