@@ -3,8 +3,11 @@
 // Held-out error of run k: the candidate is refitted on the other runs (warm start from the full
 // fit), then only run k's initial speed is fitted with the effect parameters frozen, and run k's
 // residual is what the model could not predict. With a single run the in-sample residual is used.
+// Long runs are fitted on their coarse copy first (fit/decimate.hpp), then refitted at full
+// resolution from there: the results are those of the full data.
 #pragma once
 
+#include <sectan/diagnosis/fit/decimate.hpp>
 #include <sectan/diagnosis/fit/fit.hpp>
 #include <sectan/diagnosis/data/noise.hpp>
 
@@ -45,6 +48,26 @@ struct skipped_effect {
     return r;
 }
 
+namespace detail {
+
+/// fit_candidate on the full data, started from the optimum on the coarse copy when there is one.
+inline fit_result fit_coarse_to_fine(const nominal_model& m, const trial_data& data, const trial_data* coarse,
+                                     const std::vector<std::size_t>& runs, const candidate_spec& spec,
+                                     std::vector<double> theta0, std::vector<double> u0, const fit_settings& settings) {
+    if (coarse) {
+        fit_settings s = settings;
+        s.covariance = false;
+        auto f = fit_candidate(m, *coarse, runs, spec, theta0, u0, s);
+        if (f.usable) {
+            theta0 = std::move(f.theta);
+            u0 = std::move(f.u0);
+        }
+    }
+    return fit_candidate(m, data, runs, spec, std::move(theta0), std::move(u0), settings);
+}
+
+} // namespace detail
+
 /// Fits and scores `spec`; `u0_start` are the nominal fit's initial speeds; `starts` replaces
 /// the effects' own starting points (e.g. a pair warm-started from its singles' fits).
 [[nodiscard]] inline candidate_result evaluate_candidate(const nominal_model& m, const trial_data& data,
@@ -57,12 +80,26 @@ struct skipped_effect {
     const auto runs = all_runs(data);
     fit_settings full;
     full.covariance = true;
+    const auto coarse = coarse_data(m, data);
+    const trial_data* cd = coarse ? &*coarse : nullptr;
+    const auto start_list = starts.empty() ? starting_points(spec, m, data) : starts;
     fit_result best;
     best.rss = std::numeric_limits<double>::infinity();
-    for (const auto& start : starts.empty() ? starting_points(spec, m, data) : starts) {
-        auto f = fit_candidate(m, data, runs, spec, start, u0_start, full);
-        if (f.usable && f.rss < best.rss) best = std::move(f);
+    if (cd) { // the best start on the coarse copy, refined at full resolution
+        fit_result c_best;
+        c_best.rss = best.rss;
+        for (const auto& start : start_list) {
+            auto f = fit_candidate(m, *cd, runs, spec, start, u0_start, {});
+            if (f.usable && f.rss < c_best.rss) c_best = std::move(f);
+        }
+        if (std::isfinite(c_best.rss)) best = fit_candidate(m, data, runs, spec, c_best.theta, c_best.u0, full);
+        if (!best.usable) best.rss = std::numeric_limits<double>::infinity();
     }
+    if (!std::isfinite(best.rss))
+        for (const auto& start : start_list) {
+            auto f = fit_candidate(m, data, runs, spec, start, u0_start, full);
+            if (f.usable && f.rss < best.rss) best = std::move(f);
+        }
     if (!std::isfinite(best.rss)) return c; // no usable fit
     c.usable = true;
     c.params = best.theta;
@@ -96,7 +133,7 @@ struct skipped_effect {
                     train.push_back(j);
                     u0_train.push_back(c.u0[j]);
                 }
-            auto f = fit_candidate(m, data, train, spec, c.params, u0_train, {});
+            auto f = detail::fit_coarse_to_fine(m, data, cd, train, spec, c.params, u0_train, {});
             const auto& theta = f.usable ? f.theta : c.params;
             fit_settings fixed;
             fixed.fix_theta = true;
