@@ -25,7 +25,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -159,6 +158,8 @@ int main(int argc, char** argv) {
         return 77;
     }
     try {
+        dg::silence_solver_log();
+        dg::check_outputs({{"--json", json_path}, {"--html", html_path}}, {{"data", csv}, {"model", model_file}});
         const auto t0 = std::chrono::steady_clock::now();
         const auto model = dg::read_model(model_file);
         const auto data =
@@ -221,13 +222,15 @@ int main(int argc, char** argv) {
         report["wall_seconds"] = seconds;
         report["frame"] = as_given ? "as given" : "body";
         report["decimate"] = decimate;
-        if (!json_path.empty()) std::ofstream(json_path) << report.dump(2) << '\n';
+        std::vector<dg::output_file> files;
+        if (!json_path.empty()) files.emplace_back(json_path, report.dump(2) + '\n');
         if (!html_path.empty()) {
             dg::html_options ho;
             ho.title = "KVLCC2 zigzags (HSVA): sim-to-real gap of a straight-line surge model";
-            dg::write_html_report(html_path, result, ho);
-            std::cout << "wrote " << html_path << '\n';
+            files.emplace_back(html_path, dg::html_report(result, ho));
         }
+        dg::write_files(files); // all, or none
+        if (!html_path.empty()) std::cout << "wrote " << html_path << '\n';
 
         if (check) {
             // Sanity, not the answer: a verdict, a computed held-out shrink, spans in the turns.

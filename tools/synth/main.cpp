@@ -1,13 +1,14 @@
 // sectan-synth: writes blind-test trial data from a true ship with withheld effects.
 #include <sectan/diagnosis/model/model.hpp>
+#include <sectan/diagnosis/report/output.hpp>
 #include <sectan/diagnosis/testing/synth.hpp>
 
 #include <CLI/CLI.hpp>
 
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -64,15 +65,14 @@ int main(int argc, char** argv) {
         return app.exit(e);
     }
     try {
-        if (!model_in.empty()) cfg.ship = sectan::diagnosis::read_model(model_in);
+        namespace dg = sectan::diagnosis;
+        dg::check_outputs({{"--out", out_path}, {"--model-out", model_out}}, {{"--model", model_in}});
+        if (!model_in.empty()) cfg.ship = dg::read_model(model_in);
         for (const auto& s : effects) cfg.effects.push_back(parse_effect(s));
-        const auto result = sectan::diagnosis::synthesize(cfg);
-        sectan::diagnosis::write_trial_csv(result.data, out_path);
-        if (!model_out.empty()) {
-            std::ofstream f(model_out);
-            if (!f) throw sectan::input_error(model_out + ": cannot open for writing");
-            f << sectan::diagnosis::to_json(cfg.ship).dump(2) << '\n';
-        }
+        const auto result = dg::synthesize(cfg);
+        std::vector<dg::output_file> files{{out_path, [&](std::ostream& f) { dg::write_trial_csv(result.data, f); }}};
+        if (!model_out.empty()) files.emplace_back(model_out, dg::to_json(cfg.ship).dump(2) + '\n');
+        dg::write_files(files); // both files, or neither
     } catch (const std::exception& e) {
         std::cerr << "sectan-synth: error: " << e.what() << '\n';
         return 1;

@@ -11,6 +11,7 @@
 #include <sectan/diagnosis/fit/ambiguity.hpp>
 #include <sectan/diagnosis/pipeline/run.hpp>
 #include <sectan/diagnosis/report/gnuplot.hpp>
+#include <sectan/diagnosis/report/output.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -399,12 +400,10 @@ inline std::string verdict_words(const diagnosis_result& r) {
     return h.str();
 }
 
-/// Writes html_report(r, o) to `path`, or throws input_error naming the path.
+/// Writes html_report(r, o) to `path` through write_file (report/output.hpp), or throws
+/// output_error naming the path.
 inline void write_html_report(const std::string& path, const diagnosis_result& r, const html_options& o = {}) {
-    const std::string page = html_report(r, o);
-    std::ofstream f(path, std::ios::binary);
-    if (!f) throw sectan::input_error(path + ": cannot open for writing");
-    f << page;
+    write_file(path, html_report(r, o));
 }
 
 } // namespace sectan::diagnosis

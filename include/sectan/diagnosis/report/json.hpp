@@ -3,12 +3,12 @@
 #pragma once
 
 #include <sectan/diagnosis/pipeline/run.hpp>
+#include <sectan/diagnosis/report/output.hpp>
 #include <sectan/error.hpp>
 
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <fstream>
 #include <string>
 
 namespace sectan::diagnosis {
@@ -127,11 +127,10 @@ inline nlohmann::json candidate_json(const candidate_result& c) {
     return report;
 }
 
-/// Writes to_json(r) to `path` (indented), or throws input_error naming the path.
+/// Writes to_json(r) to `path` (indented) through write_file (report/output.hpp: a temporary
+/// renamed into place), or throws output_error naming the path.
 inline void write_report(const diagnosis_result& r, const std::string& path) {
-    std::ofstream f(path);
-    if (!f) throw sectan::input_error(path + ": cannot open for writing");
-    f << to_json(r).dump(2) << '\n';
+    write_file(path, to_json(r).dump(2) + '\n');
 }
 
 } // namespace sectan::diagnosis

@@ -11,6 +11,7 @@
 #include <sectan/cvode.hpp>
 #include <sectan/diagnosis/data/csv.hpp>
 #include <sectan/diagnosis/model/model.hpp>
+#include <sectan/diagnosis/report/output.hpp>
 #include <sectan/error.hpp>
 
 #include <algorithm>
@@ -243,9 +244,7 @@ struct truth_ship {
 }
 
 /// Writes trial data as CSV (columns run,t,thrust,speed[,heading][,wind][,channels...]).
-inline void write_trial_csv(const trial_data& data, const std::string& path) {
-    std::ofstream f(path);
-    if (!f) throw sectan::input_error(path + ": cannot open for writing");
+inline void write_trial_csv(const trial_data& data, std::ostream& f) {
     f << "run,t,thrust,speed";
     if (data.has_heading) f << ",heading";
     if (data.has_wind) f << ",wind";
@@ -271,6 +270,11 @@ inline void write_trial_csv(const trial_data& data, const std::string& path) {
             }
             f << '\n';
         }
+}
+
+/// The same to `path` through write_file (report/output.hpp: a temporary renamed into place).
+inline void write_trial_csv(const trial_data& data, const std::string& path) {
+    write_files({output_file(path, [&](std::ostream& f) { write_trial_csv(data, f); })});
 }
 
 } // namespace sectan::diagnosis
