@@ -4,6 +4,7 @@ sectan_add_test(test_diagnosis_simulate SOURCES test_simulate.cpp LIBRARIES sect
 sectan_add_test(test_diagnosis_noise_fit SOURCES test_noise_fit.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_end_to_end SOURCES test_diagnose.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_pipeline SOURCES test_pipeline.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
+sectan_add_test(test_diagnosis_output SOURCES test_output.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_blind SOURCES test_blind.cpp LIBRARIES sectan::diagnosis
     LABELS diagnosis blind TIMEOUT 1200)
 set_tests_properties(test_diagnosis_blind PROPERTIES
@@ -45,6 +46,66 @@ if(TARGET sectan-diagnose AND TARGET sectan-synth)
         --data ${_data}/short_run.csv --model ${_data}/missing_field.json --out ${_w}/x.json)
     diagnosis_cli(diagnosis_cli_unknown_effect 1 "unknown effect id 'warp'" ${_diag} --data ${_data}/short_run.csv
         --model ${_data}/model.json --out ${_w}/x.json --effects added_mass,warp)
+    diagnosis_cli(diagnosis_cli_duplicate_key 1 "duplicate_key.json: key 'mass' appears twice in one object" ${_diag}
+        --data ${_data}/short_run.csv --model ${_data}/duplicate_key.json --out ${_w}/x.json)
+
+    # Nothing lost (report/output.hpp): outputs checked before any work, written to a temporary
+    # and renamed; KEEP = a file that must come out unchanged, ABSENT = one that must not appear.
+    function(diagnosis_cli_files name)
+        cmake_parse_arguments(PARSE_ARGV 1 a "" "RC;EXPECT;REJECT;KEEP;ABSENT" "CMD")
+        string(REPLACE ";" "|" _cmd "${a_CMD}")
+        add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DEXPECT_RC=${a_RC} "-DEXPECT=${a_EXPECT}"
+            "-DREJECT=${a_REJECT}" "-DKEEP=${a_KEEP}" "-DABSENT=${a_ABSENT}" -DWORK=${_w} "-DCMD=${_cmd}" -P "${_cli}")
+        set_tests_properties(${name} PROPERTIES LABELS diagnosis FIXTURES_REQUIRED diagnosis_cli_safe)
+    endfunction()
+    add_test(NAME diagnosis_cli_safe_data COMMAND ${_synth} --out ${_w}/safe.csv --model-out ${_w}/safe_model.json
+        --effect added_mass:k=0.3 --samples 600 --seed 7)
+    set_tests_properties(diagnosis_cli_safe_data PROPERTIES LABELS diagnosis FIXTURES_SETUP diagnosis_cli_safe)
+    set(_run ${_diag} --data ${_w}/safe.csv --model ${_w}/safe_model.json)
+    diagnosis_cli_files(diagnosis_cli_out_is_data RC 1 EXPECT "error: --out \\./safe.csv: is the --data file"
+        KEEP ${_w}/safe.csv CMD ${_run} --out ./safe.csv)
+    diagnosis_cli_files(diagnosis_cli_out_is_model RC 1 EXPECT "error: --out safe_model.json: is the --model file"
+        KEEP ${_w}/safe_model.json CMD ${_run} --out safe_model.json)
+    diagnosis_cli_files(diagnosis_cli_html_is_out RC 1 EXPECT "error: --html .*/r1.json: is also the --out file"
+        ABSENT ${_w}/r1.json CMD ${_run} --out r1.json --html ${_w}/./r1.json)
+    diagnosis_cli_files(diagnosis_cli_synth_same_outputs RC 1
+        EXPECT "sectan-synth: error: --model-out s.csv: is also the --out file" ABSENT ${_w}/s.csv
+        CMD ${_synth} --out ${_w}/s.csv --model-out s.csv)
+    diagnosis_cli_files(diagnosis_cli_synth_out_is_model RC 1
+        EXPECT "sectan-synth: error: --out .*safe_model.json: is the --model file" KEEP ${_w}/safe_model.json
+        CMD ${_synth} --model ${_w}/safe_model.json --out ${_w}/safe_model.json)
+    diagnosis_cli_files(diagnosis_cli_no_folder RC 1
+        EXPECT "error: --html .*/no_such_folder/r.html: folder '.*/no_such_folder' does not exist; create it"
+        ABSENT ${_w}/fresh.json CMD ${_run} --out ${_w}/fresh.json --html ${_w}/no_such_folder/r.html)
+    diagnosis_cli_files(diagnosis_cli_out_is_folder RC 1 EXPECT "error: --out .*: is a folder; name a file in it"
+        CMD ${_run} --out ${_w})
+    if(EXISTS /dev/full)
+        diagnosis_cli_files(diagnosis_cli_dev_full RC 1
+            EXPECT "error: /dev/full: write failed \\(No space left on device\\); no output file was replaced"
+            CMD ${_run} --out /dev/full --quiet)
+        diagnosis_cli_files(diagnosis_cli_keeps_old_report RC 1 EXPECT "error: /dev/full: write failed"
+            KEEP ${_w}/old.json CMD ${_run} --out ${_w}/old.json --html /dev/full --quiet)
+        diagnosis_cli_files(diagnosis_cli_synth_dev_full RC 1 EXPECT "sectan-synth: error: /dev/full: write failed"
+            KEEP ${_w}/old_model.json CMD ${_synth} --out /dev/full --model-out ${_w}/old_model.json --samples 50)
+    endif()
+    diagnosis_cli_files(diagnosis_cli_replaces_report RC 0 EXPECT "verdict: "
+        CMD ${_run} --out ${_w}/replaced.json --quiet)
+
+    # A typo in a channel name is an error before any work; a repeated id is one id.
+    diagnosis_cli_files(diagnosis_cli_term_typo RC 1
+        EXPECT "safe.csv: effect id 'force:nosuch' names column 'nosuch', which run '1' does not have \\(columns: heading, wind, thrust; and speed"
+        CMD ${_run} --out ${_w}/x.json --effects added_mass,force:nosuch)
+    diagnosis_cli_files(diagnosis_cli_channel_typo RC 1
+        EXPECT "safe.csv: --channels names 'V', which is not a column of the data"
+        CMD ${_run} --out ${_w}/x.json --channels V)
+    diagnosis_cli_files(diagnosis_cli_duplicate_ids RC 0 EXPECT "  added_mass +[0-9]"
+        REJECT "  added_mass +[0-9].*  added_mass +[0-9]|force:heading\\^1"
+        CMD ${_run} --out ${_w}/dup.json --effects added_mass,added_mass,force:heading^1,force:heading --quiet)
+
+    # Progress: whole lines when stderr is not a terminal (here), none with --quiet; no glog lines.
+    diagnosis_cli_files(diagnosis_cli_progress_lines RC 0 EXPECT "progress: 1/[0-9]+ fits, [0-9]+ s elapsed"
+        REJECT "InitGoogleLogging" CMD ${_run} --out ${_w}/progress.json)
+    diagnosis_cli_files(diagnosis_cli_quiet RC 0 EXPECT "^$" CMD ${_run} --out ${_w}/quiet.json --quiet)
 endif()
 
 # The CSV reader's fuzz target (libFuzzer with clang; a replay driver otherwise).

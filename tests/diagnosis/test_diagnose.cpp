@@ -40,10 +40,12 @@ TEST_CASE("thrust_scale: explained, parameter recovered, report schema") {
     const auto s = small({{"thrust_scale", {{"eta", 0.9}}}}, 22);
     diagnose_options o;
     o.jobs = 2;
-    std::size_t calls = 0, last_total = 0;
-    o.progress = [&](std::size_t done, std::size_t total) {
-        ++calls;
-        CHECK(done <= total);
+    std::size_t calls = 0, first_total = 0, last_total = 0, last_done = 0;
+    bool monotone = true;
+    o.progress = [&](std::size_t done, std::size_t total) { // total fixed from the start, done never back
+        if (!calls++) first_total = total;
+        monotone = monotone && done > last_done && done <= total;
+        last_done = done;
         last_total = total;
     };
     const auto d = diagnose(synth_config{}.ship, s.data, catalogue(), o);
@@ -51,8 +53,12 @@ TEST_CASE("thrust_scale: explained, parameter recovered, report schema") {
     CHECK(d.verdict.effects == std::vector<std::string>{"thrust_scale"});
     CHECK(d.verdict.params.at("thrust_scale.eta") == Approx(0.9).epsilon(0.01));
     CHECK(d.verdict.shrink > 0.8);
-    CHECK(calls == last_total);
+    CHECK(monotone);
+    CHECK(first_total == last_total);
+    CHECK(last_done == last_total);
     CHECK(calls >= 11);
+    const std::size_t singles = catalogue().defaults(s.data).size() - d.skipped.size();
+    CHECK(last_total == singles + detail::max_pairs(singles, o.pair_anchors)); // pairs counted from the start
     CHECK_FALSE(d.spans.empty());
     const auto j = to_json(d);
     CHECK(j["schema"] == "sectan.diagnosis/1");

@@ -6,10 +6,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <iostream>
 #include <string>
+#include <vector>
+
 #include <unistd.h>
 
 int main(int argc, char** argv) {
@@ -18,6 +21,7 @@ int main(int argc, char** argv) {
                  "explains it, and how far the held-out gap shrinks"};
     std::string data_path, model_path, out_path, effects, channels, holdout_path, html_path;
     unsigned jobs = 1;
+    bool quiet = false;
     app.add_option("--data", data_path, "trial data CSV (run,t,thrust,speed[,heading][,wind][,...])")->required();
     app.add_option("--model", model_path, "nominal model JSON {mass, d, l, thrust_factor}")->required();
     app.add_option("--out", out_path, "report JSON to write")->required();
@@ -28,28 +32,42 @@ int main(int argc, char** argv) {
     app.add_option("--holdout", holdout_path,
                    "trial data CSV to validate on: held-out metrics from its runs instead of leave-one-run-out");
     app.add_option("--html", html_path, "self-contained HTML report to write (figures by gnuplot)");
+    app.add_flag("--quiet", quiet, "no progress on stderr (errors only)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         return app.exit(e);
     }
     try {
+        dg::silence_solver_log(); // failed fits are reported in the diagnosis' own words
+        // Outputs first: a clash or an unwritable folder fails before any work, nothing written.
+        dg::check_outputs({{"--out", out_path}, {"--html", html_path}},
+                          {{"--data", data_path}, {"--model", model_path}, {"--holdout", holdout_path}});
         dg::channel_term_options terms;
         terms.channels = sectan_diagnose::split_list(channels);
         dg::diagnosis_options opt;
         opt.registry = dg::catalogue_with_channels(terms);
-        opt.effects = sectan_diagnose::split_list(effects);
-        for (const auto& id : opt.effects) (void)opt.registry.resolve(id); // unknown ids fail before any work
+        for (const auto& id : sectan_diagnose::split_list(effects)) { // unknown ids fail before any work
+            const auto e = opt.registry.resolve(id);
+            if (std::find(opt.effects.begin(), opt.effects.end(), e->id()) == opt.effects.end())
+                opt.effects.push_back(e->id()); // force:x^1 and force:x are one id
+        }
         opt.jobs = jobs;
         const auto model = dg::read_model(model_path);
         const auto data = dg::read_trial_csv(data_path);
         (void)dg::term_channels(data, terms); // unknown --channels fail before any work
+        for (const auto& id : opt.effects) // and force:... ids naming no column
+            if (dg::is_channel_term_id(id)) dg::check_term_columns(data, id);
         if (!holdout_path.empty()) opt.holdout = dg::read_trial_csv(holdout_path);
-        if (isatty(STDERR_FILENO)) opt.progress = sectan_diagnose::progress_bar{};
+        const bool bar = isatty(STDERR_FILENO);
+        if (!quiet) opt.progress = bar ? decltype(opt.progress)(sectan_diagnose::progress_bar{})
+                                       : decltype(opt.progress)(sectan_diagnose::progress_lines{});
         const auto result = dg::run_diagnosis(model, data, opt);
-        if (opt.progress) std::fprintf(stderr, "\n");
-        dg::write_report(result, out_path);
-        if (!html_path.empty()) dg::write_html_report(html_path, result, {.title = "sectan-diagnose: " + data_path});
+        if (opt.progress && bar) std::fprintf(stderr, "\n");
+        std::vector<dg::output_file> files{{out_path, dg::to_json(result).dump(2) + '\n'}};
+        if (!html_path.empty())
+            files.emplace_back(html_path, dg::html_report(result, {.title = "sectan-diagnose: " + data_path}));
+        dg::write_files(files); // all, or none (the old files stay)
         dg::print_summary(result, std::cout);
     } catch (const std::exception& e) {
         std::cerr << "sectan-diagnose: error: " << e.what() << '\n';

@@ -4,13 +4,15 @@
 //   model/     nominal model, effects and channel terms, simulation, nominal envelope
 //   fit/       Ceres fits, scoring, gap spans, resistance view, hold-out, ambiguity
 //   pipeline/  options, diagnose() (leave-one-run-out stage), verdict, run_diagnosis()
-//   report/    JSON, summary, HTML (gnuplot figures)
+//   report/    JSON, summary, HTML (gnuplot figures), output files (never destroying one)
 #pragma once
 
 #include <sectan/diagnosis/data/csv.hpp>
+#include <sectan/diagnosis/fit/solver_log.hpp>
 #include <sectan/diagnosis/model/channels.hpp>
 #include <sectan/diagnosis/model/model.hpp>
 #include <sectan/diagnosis/pipeline/run.hpp>
 #include <sectan/diagnosis/report/html.hpp>
 #include <sectan/diagnosis/report/json.hpp>
+#include <sectan/diagnosis/report/output.hpp>
 #include <sectan/diagnosis/report/summary.hpp>

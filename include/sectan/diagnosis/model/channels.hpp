@@ -299,6 +299,25 @@ struct channel_term_options {
     return o.channels;
 }
 
+/// Before any work: every column the `force:...` id names is in `data` (a typo such as
+/// force:nosuch is an error, not a skipped candidate). The message names the id, the column
+/// and the columns there are.
+inline void check_term_columns(const trial_data& data, std::string_view id) {
+    for (const auto& f : parse_channel_term(id).factors) {
+        if (f.is_speed()) continue;
+        for (const auto& r : data.runs)
+            if (!find_column(r, f.name)) {
+                std::string known;
+                for (const auto& n : data.channel_names) known += n + ", ";
+                if (data.has_heading) known += "heading, ";
+                if (data.has_wind) known += "wind, ";
+                throw sectan::input_error(data.source + ": effect id '" + std::string(id) + "' names column '" +
+                                          f.name + "', which run '" + r.label + "' does not have (columns: " + known +
+                                          "thrust; and speed, the simulated speed)");
+            }
+    }
+}
+
 /// The candidate terms for `data`: singles x, x^2, x*|x| (x^2*speed^2), then products x*y. A
 /// constant channel gets only its single term (reported as skipped: it is constant_resistance
 /// again); its squares and products would merely rescale other candidates.

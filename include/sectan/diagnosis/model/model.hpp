@@ -7,7 +7,9 @@
 
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <string>
+#include <vector>
 
 namespace sectan::diagnosis {
 
@@ -49,15 +51,31 @@ struct nominal_model {
     return m;
 }
 
+/// Reads and validates a model file. A key given twice in one object is an error (nlohmann
+/// would keep the last one silently): a parser callback tracks the keys of each open object.
 [[nodiscard]] inline nominal_model read_model(const std::string& path) {
     std::ifstream in(path);
     if (!in) throw sectan::input_error(path + ": cannot open file");
+    std::vector<std::set<std::string>> open_objects;
+    std::string duplicate;
+    auto track = [&](int, nlohmann::json::parse_event_t ev, nlohmann::json& parsed) {
+        using ev_t = nlohmann::json::parse_event_t;
+        if (ev == ev_t::object_start) open_objects.emplace_back();
+        else if (ev == ev_t::object_end && !open_objects.empty()) open_objects.pop_back();
+        else if (ev == ev_t::key && !open_objects.empty()) {
+            const auto key = parsed.get<std::string>();
+            if (!open_objects.back().insert(key).second && duplicate.empty()) duplicate = key;
+        }
+        return true;
+    };
     nlohmann::json j;
     try {
-        in >> j;
+        j = nlohmann::json::parse(in, track);
     } catch (const nlohmann::json::parse_error& e) {
         throw sectan::input_error(path + ": invalid JSON (" + e.what() + ")");
     }
+    if (!duplicate.empty())
+        throw sectan::input_error(path + ": key '" + duplicate + "' appears twice in one object; give each field once");
     return parse_model(j, path);
 }
 

@@ -129,12 +129,27 @@ inline void nominal_step(diagnosis& d, const nominal_model& m, const trial_data&
     d.resistance = resistance_residual(m, data);
 }
 
+/// Most pairs pair_specs() can form from n singles: each of the a = min(anchors, n) anchors
+/// with the n - 1 others, the a(a-1)/2 anchor-anchor pairs counted once.
+[[nodiscard]] inline std::size_t max_pairs(std::size_t n, std::size_t anchors) {
+    const std::size_t a = std::min(anchors, n);
+    return n ? a * (n - 1) - a * (a - 1) / 2 : 0;
+}
+
 /// Fits and scores candidate specs in parallel against d's current noise, reporting progress.
+/// The total is fixed at the start (singles and every pair that may be tried), so the progress
+/// never runs backwards; fits not needed after all are counted done by skip() and finish().
 class candidate_runner {
 public:
     candidate_runner(const nominal_model& m, const trial_data& data, const diagnose_options& opt, std::size_t total)
         : m_(m), data_(data), opt_(opt), total_(total) {}
-    void add_to_total(std::size_t n) { total_ += n; }
+    void skip(std::size_t n) {
+        if (!opt_.progress || n == 0) return;
+        std::lock_guard lock(mutex_);
+        done_ = std::min(total_, done_ + n);
+        opt_.progress(done_, total_);
+    }
+    void finish() { skip(total_ - done_); }
 
     /// `warm` (empty, or one per spec) replaces the effects' own starting points.
     std::vector<candidate_result> run(const diagnosis& d, const std::vector<candidate_spec>& specs,
@@ -249,7 +264,7 @@ inline std::string pair_rejection(const candidate_result& c, const candidate_res
     const auto usable = candidate_effects(registry, data, opt, d.skipped);
     nominal_step(d, m, data, opt);
 
-    candidate_runner runner(m, data, opt, usable.size());
+    candidate_runner runner(m, data, opt, usable.size() + (opt.pairs ? max_pairs(usable.size(), opt.pair_anchors) : 0));
     std::vector<candidate_spec> singles;
     for (const auto& e : usable) singles.push_back({{e}});
     auto results = runner.run(d, singles, {});
@@ -265,7 +280,7 @@ inline std::string pair_rejection(const candidate_result& c, const candidate_res
     if (opt.pairs && !results.empty() && !d.spans.empty() &&
         (results.front().shrink < opt.pair_trigger_shrink || results.front().residual_spans > 0)) {
         const auto [pairs, warm] = pair_specs(results, usable, opt.pair_anchors);
-        runner.add_to_total(pairs.size());
+        runner.skip(max_pairs(usable.size(), opt.pair_anchors) - pairs.size());
         auto pr = runner.run(d, pairs, warm);
         const candidate_result best_single = results.front();
         bool accepted = false;
@@ -283,6 +298,7 @@ inline std::string pair_rejection(const candidate_result& c, const candidate_res
         for (auto& c : results) score_gap(c, d);
         for (auto& r : d.rejected_pairs) score_gap(r.result, d);
     }
+    runner.finish();
     double best_bic = d.nominal.bic;
     for (const auto& c : results)
         if (c.usable) best_bic = std::min(best_bic, c.bic);
