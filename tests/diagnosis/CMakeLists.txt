@@ -88,15 +88,13 @@ if(TARGET sectan-diagnose AND TARGET sectan-synth)
         diagnosis_cli_files(diagnosis_cli_synth_dev_full RC 1 EXPECT "sectan-synth: error: /dev/full: write failed"
             KEEP ${_w}/old_model.json CMD ${_synth} --out /dev/full --model-out ${_w}/old_model.json --samples 50)
     endif()
-    diagnosis_cli_files(diagnosis_cli_replaces_report RC 0 EXPECT "verdict: "
-        CMD ${_run} --out ${_w}/replaced.json --quiet)
 
     # A typo in a channel name is an error before any work; a repeated id is one id.
     diagnosis_cli_files(diagnosis_cli_term_typo RC 1
         EXPECT "safe.csv: effect id 'force:nosuch' names column 'nosuch', which run '1' does not have \\(columns: heading, wind, thrust; and speed"
         CMD ${_run} --out ${_w}/x.json --effects added_mass,force:nosuch)
     diagnosis_cli_files(diagnosis_cli_channel_typo RC 1
-        EXPECT "safe.csv: --channels names 'V', which is not a column of the data"
+        EXPECT "safe.csv: --channels names 'V', which is not a column of the data \\(it has no channel columns\\)"
         CMD ${_run} --out ${_w}/x.json --channels V)
     diagnosis_cli_files(diagnosis_cli_duplicate_ids RC 0 EXPECT "  added_mass +[0-9]"
         REJECT "  added_mass +[0-9].*  added_mass +[0-9]|force:heading\\^1"

@@ -1,16 +1,20 @@
-// Nothing lost: output files are checked before any work and replaced only when complete
-// (report/output.hpp); a model key given twice and a force term naming no column are errors;
-// the pair count that fixes the progress total from the start is exact.
+// What the tools promise around the diagnosis: output files checked before any work and
+// replaced only when complete (report/output.hpp); a model key given twice and a force term
+// naming no column are errors; the pair count that fixes the progress total from the start is
+// exact; no Ceres/glog line on stderr after silence_solver_log().
 #include "diagnosis_catch.hpp"
 
 #include <sectan/diagnosis/diagnosis.hpp>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -160,4 +164,48 @@ TEST_CASE("max_pairs is the number of pairs pair_specs forms, so the progress to
             const std::vector<effect_ptr> pool(usable.begin(), usable.begin() + std::ptrdiff_t(n));
             CHECK(detail::pair_specs(singles, pool, anchors).first.size() == detail::max_pairs(n, anchors));
         }
+}
+
+namespace {
+
+/// A cost whose value is finite and whose derivative is NaN: Ceres warns about it through glog.
+struct nan_jacobian : ceres::SizedCostFunction<1, 1> {
+    bool Evaluate(double const* const* x, double* r, double** j) const override {
+        r[0] = x[0][0] - 1;
+        if (j && j[0]) j[0][0] = NAN;
+        return true;
+    }
+};
+
+/// Solves the NaN-Jacobian problem with stderr sent to a file; returns what was written there.
+std::string stderr_of_failing_fit(const scratch& s) {
+    std::fflush(stderr);
+    const int saved = ::dup(2);
+    const auto path = s / "stderr.txt";
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    ::dup2(fd, 2);
+    double x = 0;
+    ceres::Problem problem;
+    problem.AddResidualBlock(new nan_jacobian, nullptr, &x);
+    ceres::Solver::Options o;
+    o.logging_type = ceres::SILENT;
+    ceres::Solver::Summary summary;
+    ceres::Solve(o, &problem, &summary);
+    std::fflush(stderr);
+    ::dup2(saved, 2);
+    ::close(saved);
+    ::close(fd);
+    return read(path);
+}
+
+} // namespace
+
+TEST_CASE("silence_solver_log keeps Ceres' glog warnings off stderr") {
+    scratch s;
+    const int before = FLAGS_minloglevel;
+    FLAGS_minloglevel = google::GLOG_INFO;
+    CHECK(has(stderr_of_failing_fit(s), "Error in evaluating the ResidualBlock")); // the line the tools must not show
+    silence_solver_log();
+    CHECK(stderr_of_failing_fit(s).empty());
+    FLAGS_minloglevel = before;
 }

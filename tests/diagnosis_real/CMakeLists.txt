@@ -19,13 +19,8 @@ set_tests_properties(test_diagnosis_channels PROPERTIES
     ENVIRONMENT "SECTAN_HTML_OUT=${_out}/synthetic_report.html;SECTAN_CSV_OUT=${_out}"
     FIXTURES_SETUP diagnosis_synthetic_html)
 
-# The CLI flags of issue 7 (--channels, --holdout, --html, force:... ids), once sectan-diagnose
-# has them (tools/diagnose/main.cpp mentions --holdout).
-set(_cli_has_holdout "")
-if(EXISTS "${_root}/tools/diagnose/main.cpp")
-    file(STRINGS "${_root}/tools/diagnose/main.cpp" _cli_has_holdout REGEX "--holdout")
-endif()
-if(TARGET sectan-diagnose AND _cli_has_holdout)
+# The CLI flags of issue 7 (--channels, --holdout, --html, force:... ids).
+if(TARGET sectan-diagnose)
     set(_cli "${_root}/tests/diagnosis/cli_check.cmake")
     set(_diag $<TARGET_FILE:sectan-diagnose>)
     function(channel_cli name expect_rc expect_regex)
@@ -39,6 +34,13 @@ if(TARGET sectan-diagnose AND _cli_has_holdout)
         --holdout ${_out}/channel_holdout.csv --html ${_out}/cli_report.html --channels x,y --jobs 2)
     channel_cli(diagnosis_cli_bad_channel 1 "channel_train.csv: --channels names 'q', which is not a column" ${_diag}
         --data ${_out}/channel_train.csv --model ${_out}/channel_model.json --out ${_out}/x.json --channels x,q)
+    # --channels y,y is y once: no force:y*y, each term of y ranked once.
+    add_test(NAME diagnosis_cli_duplicate_channels COMMAND ${CMAKE_COMMAND} -DEXPECT_RC=0 "-DEXPECT=  force:y\\^2 +[0-9]"
+        "-DREJECT=force:y\\*y|  force:y\\^2 +[0-9].*  force:y\\^2 +[0-9]" -DWORK=${_out}
+        "-DCMD=${_diag}|--data|${_out}/channel_train.csv|--model|${_out}/channel_model.json|--out|${_out}/dup.json|--channels|y,y|--quiet|--jobs|2"
+        -P "${_cli}")
+    set_tests_properties(diagnosis_cli_duplicate_channels PROPERTIES LABELS diagnosis
+        FIXTURES_REQUIRED diagnosis_synthetic_html)
     channel_cli(diagnosis_cli_bad_term 1 "effect id 'force:x\\^0', column 9: exponent 0 outside 1..8" ${_diag}
         --data ${_out}/channel_train.csv --model ${_out}/channel_model.json --out ${_out}/x.json
         --effects force:x^0)

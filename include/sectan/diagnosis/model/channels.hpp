@@ -293,7 +293,8 @@ struct channel_term_options {
             std::string known;
             for (const auto& n : data.channel_names) known += (known.empty() ? "" : ", ") + n;
             throw sectan::input_error(data.source + ": --channels names '" + c +
-                                      "', which is not a column of the data (channels: " + known + ")");
+                                      "', which is not a column of the data (" +
+                                      (known.empty() ? "it has no channel columns" : "channels: " + known) + ")");
         }
     }
     return o.channels;
