@@ -70,6 +70,16 @@ add_test(NAME diagnosis_real_kvlcc2 COMMAND ${_exe} "${_kvlcc2}" --check --jobs 
 set_tests_properties(diagnosis_real_kvlcc2 PROPERTIES LABELS "real-data" TIMEOUT 900
     SKIP_RETURN_CODE 77 FIXTURES_SETUP diagnosis_kvlcc2_html)
 
+# Its --json/--html go through check_outputs: refused before any work when one is an input. On a
+# stand-in folder (the real data is never at stake), which must come out unchanged.
+set(_fake "${_out}/fake_kvlcc2")
+file(WRITE "${_fake}/zigzag-dev.csv" "run,t,thrust,speed\n")
+file(WRITE "${_fake}/model.json" "{}\n")
+add_test(NAME diagnosis_kvlcc2_json_is_data COMMAND ${CMAKE_COMMAND} -DEXPECT_RC=1
+    "-DEXPECT=diagnose_kvlcc2: error: --json \\./zigzag-dev.csv: is the data file" -DKEEP=${_fake}/zigzag-dev.csv
+    -DWORK=${_fake} "-DCMD=${_exe}|${_fake}|--json|./zigzag-dev.csv" -P "${_root}/tests/diagnosis/cli_check.cmake")
+set_tests_properties(diagnosis_kvlcc2_json_is_data PROPERTIES LABELS diagnosis)
+
 add_test(NAME diagnosis_browser_kvlcc2 COMMAND ${CMAKE_COMMAND}
     -DHTML=${_out}/kvlcc2_report.html -DPNG=${_out}/kvlcc2_report.png -DFIGURES=4
     -DWORK=${_out} -P "${_browser}")

@@ -5,14 +5,15 @@
 //   ... the run ...
 //   write_files({{out, json_text}, {html, page}}); // all replaced, or none
 //
-// check_outputs() runs before any work: each output's folder exists and takes a new file, no
-// output is an input or another output (compared as canonical paths, and as the same inode when
-// both exist, so ./a.csv, a.csv and a hard link are one file). write_files() writes each file
-// to a temporary beside it (same folder, so the rename cannot cross file systems), flushes,
-// fsyncs and closes it checking every step, and only when all are complete renames them into
-// place: a full disk, a crash or Ctrl-C leaves the old files as they were. A target that is a
-// device or pipe (/dev/null, /dev/stdout) cannot be renamed over; it is written in place, last,
-// with the same error checks (--out /dev/full fails with "No space left on device").
+// check_outputs() runs before any work: each output's folder exists and takes a new file, an
+// existing output is not read-only, no output is an input or another output (compared as
+// canonical paths, and as the same inode when both exist, so ./a.csv, a.csv and a hard link are
+// one file). write_files() writes each file to a temporary beside it (same folder, so the
+// rename cannot cross file systems), flushes, fsyncs and closes it checking every step, and only
+// when all are complete renames them into place: a full disk, a crash or Ctrl-C leaves the old
+// files as they were (at worst a stray temporary). A device or pipe target (/dev/null) cannot be
+// renamed over; it is written in place, last, with the same checks (--out /dev/full fails with
+// "No space left on device").
 #pragma once
 
 #include <sectan/error.hpp>
@@ -166,6 +167,8 @@ inline void check_outputs(const std::vector<named_path>& outputs, const std::vec
             if (fd >= 0) ::close(fd);
             continue;
         }
+        if (fs::exists(target, ec) && ::access(target.c_str(), W_OK) != 0)
+            throw sectan::invalid_argument(at + ": exists and is read-only; make it writable or name another file");
         const auto dir = target.parent_path();
         if (!fs::is_directory(dir, ec))
             throw sectan::invalid_argument(at + ": folder '" + dir.string() +
