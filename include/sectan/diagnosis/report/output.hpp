@@ -127,13 +127,13 @@ inline void write_checked(const fs::path& p, const output_file& f, const std::st
     if (!sync) return;
     const int fd = ::open(p.c_str(), O_WRONLY);
     if (fd < 0 || ::fsync(fd) != 0) {
-        const int e = errno;
+        e = errno;
         if (fd >= 0) ::close(fd);
         throw output_error(shown + ": write failed on sync" + errno_text(e));
     }
     if (::close(fd) != 0) {
-        const int e2 = errno;
-        throw output_error(shown + ": write failed on close" + errno_text(e2));
+        e = errno;
+        throw output_error(shown + ": write failed on close" + errno_text(e));
     }
 }
 
