@@ -11,10 +11,12 @@ set(SECTAN_BENCH_SOURCES
     bench_main.cpp
     example1.cpp
     ship.cpp
+    tanker.cpp
     sampled.cpp
     evaluation.cpp
     scaling.cpp
     bench_stepper.cpp
+    bench_mixed.cpp
 )
 
 if(TARGET sectan::cvode)

@@ -24,9 +24,19 @@ import sys
 
 COUNTERS = ["width_tol", "rtol", "atol", "half_width", "error", "segments", "switches", "intervals",
             "outputs", "steps", "rhs_evals", "pieces", "edges", "evaluations"]
-ACCURACY_GROUPS = ["example1", "ship", "sampled"]
+ACCURACY_GROUPS = ["example1", "ship", "tanker22", "sampled"]
 TARGET_BAND = [1e-2, 3e-3, 1e-3, 3e-4, 1e-4]
 TARGET_TIGHT = 1e-6
+# Issue 15's side-by-side table: the ratio to CVODE at these eps, per workload, with its targets.
+ISSUE15_EPS = [1e-2, 1e-3, 1e-4, 1e-6]
+ISSUE15_TARGETS = {"example1/sectan_lambda": [10, 5, 3, 1], "tanker22/sectan": [10, 10, 10, 3]}
+WORKLOAD_LABEL = {"example1/sectan": "paper Example 1, [0,4], 40 outputs, closed-form polynomial forcing",
+                  "example1/sectan_lambda": "paper Example 1, [0,4], 40 outputs, forcing as a plain lambda",
+                  "ship/sectan": "tanker hour, l = 2, six engine orders, 3600 outputs",
+                  "tanker22/sectan": "tanker hour, l = 2.2, six engine orders, 3600 outputs",
+                  "sampled/sectan": "tanker hour (l = 2), 3600 thrust samples, piecewise linear"}
+# The default bracket order (bench/cases.hpp bracket_orders(): its variants carry no suffix).
+DEFAULT_ORDER = "secant_tangent"
 
 
 def parse_name(name):
@@ -212,9 +222,18 @@ def main():
                     md.append(f"| {v} | {r['value']} | {fmt(r.get('error'))} | {fmt(r.get('steps'))} | {fmt(r.get('rhs_evals'))} | "
                               f"{fmt(r['cpu_us'])} | {fmt(r['real_us'])} | {fmt(r.get('cv_cpu'), 2)} |")
             md.append("")
-        if "sectan" in variants and cv:
-            sf = pareto([(accuracy_of(r), r["cpu_us"]) for r in series(rows, group, "sectan")])
+        for sv in (sect if cv else []):
+            sf = pareto([(accuracy_of(r), r["cpu_us"]) for r in series(rows, group, sv)])
             cfs = {v: pareto([(accuracy_of(r), r["cpu_us"]) for r in series(rows, group, v)]) for v in cv}
+            side = []
+            for eps in ISSUE15_EPS:
+                ts, _ = cost_at(sf, eps)
+                known = [t for t in (cost_at(cfs[v], eps)[0] for v in cv) if t is not None]
+                side.append(min(known) / ts if known and ts is not None else None)
+            summary.setdefault("issue15", {})[f"{group}/{sv}"] = dict(zip([str(e) for e in ISSUE15_EPS], side))
+            if sv != "sectan":
+                md.append(f"**Ratios ({group}, {sv})** at 1e-2, 1e-3, 1e-4, 1e-6: " + ", ".join(fmt(x) for x in side) + ".\n")
+                continue
             md.append(f"**Ratios ({group})**: CPU time of the faster CVODE method at actual error eps, divided by sectan's "
                       "at certified half-width eps (> 1: sectan faster). Target: >= 10 on [1e-4, 1e-2], >= 1 at 1e-6.\n")
             md.append("| eps | sectan us | " + " | ".join(f"{v} us" for v in cv) + " | ratio | target | met | sectan segments | budget ns/segment |")
@@ -231,7 +250,7 @@ def main():
                 note = "" if ts_exact else " (sectan: cheapest run)"
                 # The run that certifies eps (largest half-width <= eps) and the cost per segment the
                 # target allows it: (faster CVODE time / target ratio) / segments.
-                runs = [r for r in series(rows, group, "sectan") if r["half_width"] <= eps]
+                runs = [r for r in series(rows, group, sv) if r["half_width"] <= eps]
                 segs = max(runs, key=lambda r: r["half_width"])["segments"] if runs else None
                 budget = best / need / segs * 1e3 if best is not None and segs else None
                 tgt.append({"eps": eps, "sectan_us": ts, "cvode_us": {v: t for v, (t, _) in tc.items()}, "ratio": ratio,
@@ -250,6 +269,43 @@ def main():
                 exps.append(f"{v} {fmt(slope, 2)}")
             md.append("Cost exponent (log-log slope of time against eps, eps <= 1e-3): " + ", ".join(exps) + ".\n")
             summary["targets"][group] = tgt
+
+    # ---- issue 15: the ratio to CVODE per workload, and the cost exponent of each bracket order
+    if summary.get("issue15"):
+        md.append("\n### Ratio to CVODE at 1e-2, 1e-3, 1e-4, 1e-6 (issue 15)\n")
+        md.append("CPU time of the faster CVODE method (BDF or Adams) at actual max error eps over sectan's at certified "
+                  "half-width eps, in the same run (> 1: sectan faster); target in brackets where issue 15 sets one.\n")
+        md.append("| workload | variant | 1e-2 | 1e-3 | 1e-4 | 1e-6 |")
+        md.append("|---|---|---|---|---|---|")
+        for key, rat in summary["issue15"].items():
+            tg = ISSUE15_TARGETS.get(key)
+            cells = []
+            for k, eps in enumerate(ISSUE15_EPS):
+                x = rat[str(eps)]
+                cells.append(f"{fmt(x)}x" + (f" (>= {tg[k]}: {'yes' if x is not None and x >= tg[k] else 'no'})" if tg else ""))
+            md.append(f"| {WORKLOAD_LABEL.get(key, key)} | `{key}` | " + " | ".join(cells) + " |")
+        md.append("")
+    orders = []
+    for group in ACCURACY_GROUPS:
+        for v in sorted({r["variant"] for r in rows if r["group"] == group and r["variant"].startswith("sectan")}):
+            s = [r for r in series(rows, group, v) if 0 < r.get("half_width", 0) <= 1e-3 and r.get("segments", 0) > 0]
+            if len(s) < 2:
+                continue
+            base = next((b for b in ("sectan_lambda", "sectan") if v == b or v.startswith(b + "_")), v)
+            order = v[len(base) + 1:] if v != base else DEFAULT_ORDER
+            hw = [r["half_width"] for r in s]
+            seg_slope = loglog_slope(hw, [r["segments"] for r in s])
+            time_slope = loglog_slope(hw, [r["cpu_us"] for r in s])
+            summary.setdefault("order_exponent", {})[f"{group}/{v}"] = {"order": order, "segments": seg_slope, "time": time_slope}
+            orders.append(f"| {order} | {group} ({base}) | {len(s)} | {fmt(seg_slope, 2)} | {fmt(time_slope, 2)} |")
+    if orders:
+        md.append("\n### Cost exponent of each bracket order (issue 15)\n")
+        md.append("Least-squares log-log slopes of segments and CPU time against the certified half-width, over the runs "
+                  "certifying <= 1e-3 (an order-p bracket has segments ~ eps^(-1/p)).\n")
+        md.append("| order | workload | runs | segments exponent | time exponent |")
+        md.append("|---|---|---|---|---|")
+        md.extend(orders)
+        md.append("")
 
     # ---- cost against segments
     md.append("\n### Cost against segments\n")
@@ -330,6 +386,29 @@ def main():
                 summary.setdefault("stepper", {})[f"{sc}/{r['variant']}"] = {"ship_steps_per_second": ips, "x_euler": slower}
                 md.append(f"| {sc} | {r['variant']} | {fmt(ips)} | {1e9 / ips:.1f} | {fmt(slower)} | "
                           f"{'yes' if ips >= 5e7 else 'no'} | {'n/a' if r['variant'] == 'euler' or slower is None else ('yes' if slower <= 4 else 'no')} |")
+        md.append("")
+    mixed = {f"{r['variant']}/{r['value']}": r["extra"]["items_per_second"] for r in st if r["value"] in ("mixed", "steady_mixed")}
+    if mixed:
+        md.append("\nMixed hulls (issue 15, bench/bench_mixed.cpp): 10,000 ships, each its own d_i u^2, forcing changing every "
+                  "500 steps of 0.1 s, width_tol 1e-3; Euler over the same ships in the same run.\n")
+        md.append("| form | ship-steps/s | ns per ship-step | x Euler | target |")
+        md.append("|---|---|---|---|---|")
+        rows_m = [("10,000 steppers, each its own hull", "single/mixed", "euler/mixed", lambda x, e: x >= 5e7 and e <= 8, ">= 5e7/s and <= 8x Euler"),
+                  ("mixed_fleet (one normalised partition)", "fleet_mixed/mixed", "euler/mixed", None, ""),
+                  ("fleet of one hull, same forcing", "fleet/steady_mixed", "euler/steady_mixed", lambda x, e: x >= 5e8, ">= 5e8/s"),
+                  ("Euler, each its own d_i", "euler/mixed", None, None, ""),
+                  ("Euler, one d", "euler/steady_mixed", None, None, "")]
+        for label, key, ref, ok, target in rows_m:
+            if key not in mixed:
+                continue
+            ips = mixed[key]
+            x = mixed[ref] / ips if ref in mixed else None
+            summary.setdefault("mixed", {})[key] = {"ship_steps_per_second": ips, "x_euler": x}
+            verdict = f"{target}: {'yes' if ok(ips, x) else 'no'}" if ok and x is not None else target
+            md.append(f"| {label} | {fmt(ips)} | {1e9 / ips:.2f} | {fmt(x)} | {verdict} |")
+        if "fleet_mixed/mixed" in mixed and "fleet/steady_mixed" in mixed:
+            md.append(f"\nThe mixed fleet takes {mixed['fleet/steady_mixed'] / mixed['fleet_mixed/mixed']:.2f}x the time of the one-hull fleet"
+                      + (f"; it makes {mixed['fleet_mixed/mixed'] / mixed['single/mixed']:.1f}x the steppers' ship-steps/s" if "single/mixed" in mixed else "") + ".")
         md.append("")
     paired = [r for r in rows if r["group"] == "stepper" and r["variant"] == "paired" and not r["failed"] and "x_euler" in r["extra"]]
     if paired:

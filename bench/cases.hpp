@@ -117,17 +117,35 @@ void run_cvode(benchmark::State& st, const P& p, sectan::cvode::lmm method, doub
     return {1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9, 3e-10, 1e-10};
 }
 
-/// Registers the full cost-vs-accuracy sweep of one workload: sectan over width_tols(), CVODE
-/// BDF and Adams over rtols(). `P` is copied into each benchmark (problems are small).
+/// The bracket orders the library has, by name, with how options select each; the first is the
+/// default and keeps the plain variant name. A new order (issue 15: e.g. Riccati brackets) is one
+/// more entry here: every accuracy sweep then also runs it as variant "<variant>_<name>", and
+/// analyze.py puts it in the ratio and cost-exponent tables by that name.
+struct bracket_order {
+    const char* name;
+    void (*select)(sectan::options&);
+};
+[[nodiscard]] inline std::vector<bracket_order> bracket_orders() {
+    return {{"secant_tangent", [](sectan::options&) {}}};
+}
+
+/// Registers the full cost-vs-accuracy sweep of one workload: sectan over width_tols() for every
+/// bracket order, CVODE BDF and Adams over rtols(). `P` is copied into each benchmark (problems
+/// are small).
 template <class P>
 void add_accuracy_sweep(const config& c, const std::string& group, const std::string& sectan_variant, const P& p,
                         bool with_cvode, double atol_scale) {
-    for (const double tol : width_tols()) {
-        sectan::options o;
-        o.width_tol = tol;
-        finish(benchmark::RegisterBenchmark((group + "/" + sectan_variant + "/width_tol:" + sci(tol)).c_str(),
-                                            [p, o, tol](benchmark::State& st) { run_sectan(st, p, o, tol); }),
-               c);
+    const auto orders = bracket_orders();
+    for (std::size_t k = 0; k < orders.size(); ++k) {
+        const std::string variant = k == 0 ? sectan_variant : sectan_variant + "_" + orders[k].name;
+        for (const double tol : width_tols()) {
+            sectan::options o;
+            o.width_tol = tol;
+            orders[k].select(o);
+            finish(benchmark::RegisterBenchmark((group + "/" + variant + "/width_tol:" + sci(tol)).c_str(),
+                                                [p, o, tol](benchmark::State& st) { run_sectan(st, p, o, tol); }),
+                   c);
+        }
     }
     if (!with_cvode) return;
     for (const auto method : {sectan::cvode::lmm::bdf, sectan::cvode::lmm::adams}) {

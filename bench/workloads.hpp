@@ -113,6 +113,18 @@ struct ship_run {
     }
 };
 
+/// The tanker hour of ship_run with resistance d u^l (issue 15: l = 2.2; ship_run is l = 2):
+/// u' + (d/m) u^l = T(t)/m, the same six orders and 1 Hz outputs. No closed form: the reference
+/// is CVODE at rtol 1e-13, restarted at every order (bench/tanker.cpp).
+struct tanker_run {
+    double exponent = 2.2;
+    [[nodiscard]] sectan::power_law<double> resistance() const { return {ship_run::drag / ship_run::mass, exponent}; }
+    [[nodiscard]] static sectan::forcing::piecewise_constant<double> forcing() { return ship_run{}.forcing(); }
+    [[nodiscard]] static double y0() { return 0.0; }
+    [[nodiscard]] static double t_end() { return ship_run::hour; }
+    [[nodiscard]] static std::vector<double> times() { return ship_run{}.times(); }
+};
+
 /// Thrust measured at 1 Hz (3600 samples over the hour of ship_run), as a piecewise linear
 /// forcing: the engine orders through a first-order engine response (30 s) with +-2 %
 /// measurement noise from a fixed seed (std::mt19937 is specified bit for bit, so every platform
