@@ -8,7 +8,12 @@
 // Each bound keeps its active line; a step under constant forcing costs three multiplies and adds
 // and two comparisons while no edge is crossed (decay, its integral and the outward constant term
 // for the current line and dt are cached: detail::constant_step), and falls back to the full
-// crossing logic of the engine otherwise. The partition of y is
+// crossing logic of the engine otherwise. What that step touches is kept inline and small (time,
+// both values, dt and one cell's step factors: 88 bytes for double), so a std::vector of
+// steppers of different hulls streams through contiguous memory; the resistance, options,
+// partition and the two trackers sit behind one pointer and are only used when the bounds are in
+// different cells, hold, cross or the dt changes (the trackers' time and values are then synced
+// from the inline copy, so every result is bit for bit what the trackers alone compute). The partition of y is
 // shared by copies of a stepper: it is append-only and path-independent (the same cells whatever
 // order they are created in), so a copy growing it cannot change what another copy sees. Prebuild
 // the speed range with prebuild() to keep every step free of allocation; growing a shared
@@ -36,7 +41,7 @@ class stepper {
 
 public:
     /// A bracket at y(t0) = y0 (width 0). options as for sectan::solve.
-    stepper(R r, T y0, const options& o = {}, T t0 = T(0)) : r_(std::move(r)), options_(o) {
+    stepper(R r, T y0, const options& o = {}, T t0 = T(0)) : cold_(std::make_unique<cold_state>(cold_state{std::move(r), o, {}, {}, {}, {}, {}})) {
         detail::require_finite_arg(t0, "t0");
         init(t0, y0, y0);
     }
@@ -44,16 +49,34 @@ public:
     /// Another ship of the same hull starting at (t0, y0): shares the prototype's partition (and
     /// what prebuild() made), so a fleet of steppers builds the sub-intervals once.
     stepper(const stepper& prototype, T y0, T t0) : stepper(prototype) {
-        engine_.require_start(y0, "y0");
+        cold_->engine.require_start(y0, "y0");
         detail::require_finite_arg(t0, "t0");
-        seat(t0, y0, y0, engine_.locate(y0));
+        seat(t0, y0, y0, cold_->engine.locate(y0));
     }
 
     /// Advances by dt with the forcing F held constant over [t, t + dt].
     void step(T dt, T force) {
         check_step(dt, force);
-        if (!lo_.try_constant_step(dt, force, lo_cache_)) lo_.advance(forcing::constant<T>{force}, lo_.time() + dt);
-        if (!hi_.try_constant_step(dt, force, hi_cache_)) hi_.advance(forcing::constant<T>{force}, hi_.time() + dt);
+        // Both bounds in one cell with factors for this dt: tracker::try_constant_step's
+        // arithmetic and tests on the inline copy; anything else takes the trackers' path.
+        // (try_constant_step's start test y in [y_min, y_max] needs no repeating: share_step made
+        // it, and an end strictly between the levels lies inside the padded cell again.)
+        if (dt == dt_) {
+            const inline_step& s = step_;
+            const T lo = detail::constant_step_end(y_lo_, s.decay, force, s.integral, s.k_lower);
+            const T hi = detail::constant_step_end(y_hi_, s.decay, force, s.integral, s.k_upper);
+            if (lo < s.up && lo > s.dn && hi < s.up && hi > s.dn) {
+                y_lo_ = lo;
+                y_hi_ = hi;
+                t_ += dt;
+                return;
+            }
+        }
+        on_trackers([&](cold_state& c) {
+            if (!c.lo.try_constant_step(dt, force, c.lo_cache)) c.lo.advance(forcing::constant<T>{force}, c.lo.time() + dt);
+            if (!c.hi.try_constant_step(dt, force, c.hi_cache)) c.hi.advance(forcing::constant<T>{force}, c.hi.time() + dt);
+        });
+        share_step(dt);
     }
     /// Advances by dt with the forcing linear from f_start to f_end over the step.
     void step(T dt, T f_start, T f_end) {
@@ -66,8 +89,10 @@ public:
     void step(T dt, const F& f) {
         check_step(dt, T(0));
         const T t_end = time() + dt;
-        lo_.advance(f, t_end);
-        hi_.advance(f, t_end);
+        on_trackers([&](cold_state& c) {
+            c.lo.advance(f, t_end);
+            c.hi.advance(f, t_end);
+        });
     }
     /// As step(dt, F), but reports bad input or a failure as a status instead of throwing.
     [[nodiscard]] step_status try_step(T dt, T force) noexcept {
@@ -85,24 +110,24 @@ public:
         }
     }
 
-    [[nodiscard]] T time() const noexcept { return lo_.time(); }
-    [[nodiscard]] T lower() const noexcept { return lo_.value(); }
-    [[nodiscard]] T upper() const noexcept { return hi_.value(); }
+    [[nodiscard]] T time() const noexcept { return t_; }
+    [[nodiscard]] T lower() const noexcept { return y_lo_; }
+    [[nodiscard]] T upper() const noexcept { return y_hi_; }
     [[nodiscard]] T mid() const noexcept { return (lower() + upper()) / T(2); }
     [[nodiscard]] T width() const noexcept { return upper() - lower(); }
-    [[nodiscard]] const R& resistance() const noexcept { return r_; }
+    [[nodiscard]] const R& resistance() const noexcept { return cold_->r; }
 
     /// Changes the resistance (e.g. a sea-state change alters d and l): both bounds keep their
     /// values, which still bracket the true state, and continue on lines of the new resistance.
     void set_resistance(R r) {
-        r_ = std::move(r);
+        cold_->r = std::move(r);
         const T t = time(), lo = lower(), hi = upper();
         init(t, lo, hi);
     }
 
     /// Creates the sub-intervals covering [y_lo, y_hi] now, so that steps inside never allocate.
-    void prebuild(T y_lo, T y_hi) { engine_.cells().cover(y_lo, y_hi); }
-    [[nodiscard]] std::size_t intervals() const noexcept { return engine_.cells().size(); }
+    void prebuild(T y_lo, T y_hi) { cold_->engine.cells().cover(y_lo, y_hi); }
+    [[nodiscard]] std::size_t intervals() const noexcept { return cold_->engine.cells().size(); }
 
     /// The full state: restoring it and stepping on gives exactly what stepping on from here gives.
     struct checkpoint_type {
@@ -110,33 +135,98 @@ public:
         R resistance;
         typename tracker_type::state lower, upper;
     };
-    [[nodiscard]] checkpoint_type checkpoint() const { return {engine_.shared(), r_, lo_.save(), hi_.save()}; }
+    [[nodiscard]] checkpoint_type checkpoint() const {
+        auto lo = cold_->lo.save(), hi = cold_->hi.save();
+        lo.t = hi.t = t_;
+        lo.y = y_lo_;
+        hi.y = y_hi_;
+        return {cold_->engine.shared(), cold_->r, lo, hi};
+    }
     void restore(const checkpoint_type& c) {
-        engine_.adopt(c.part);
-        r_ = c.resistance;
-        lo_.rebind(engine_.cells());
-        hi_.rebind(engine_.cells());
-        lo_.load(c.lower);
-        hi_.load(c.upper);
-        lo_cache_ = {};
-        hi_cache_ = {};
+        cold_state& k = *cold_;
+        k.engine.adopt(c.part);
+        k.r = c.resistance;
+        k.lo.rebind(k.engine.cells());
+        k.hi.rebind(k.engine.cells());
+        k.lo.load(c.lower);
+        k.hi.load(c.upper);
+        k.lo_cache = {};
+        k.hi_cache = {};
+        pull();
     }
 
+    stepper(const stepper& o) : t_(o.t_), y_lo_(o.y_lo_), y_hi_(o.y_hi_), dt_(o.dt_), step_(o.step_), cold_(std::make_unique<cold_state>(*o.cold_)) {}
+    stepper(stepper&&) noexcept = default;
+    stepper& operator=(const stepper& o) { return *this = stepper(o); }
+    stepper& operator=(stepper&&) noexcept = default;
+    ~stepper() = default;
+
 private:
-    /// The engine for r_ (a new partition), the bounds at (t0, [y_lo, y_hi]).
+    /// What the constant step does not touch: used on the trackers' path only.
+    struct cold_state {
+        R r;
+        options opts;
+        engine_type engine;    // copies share its partition
+        tracker_type lo, hi;   // seated on engine's partition; time and value synced from the stepper
+        typename tracker_type::step_cache lo_cache, hi_cache;
+    };
+
+    /// Runs fn on the trackers with their time and values set from the inline copy, and copies
+    /// the result back (also when fn throws: the state is then what the trackers reached).
+    template <class Fn>
+    void on_trackers(Fn&& fn) {
+        cold_state& c = *cold_;
+        for (auto* tr : {&c.lo, &c.hi}) {
+            auto s = tr->save();
+            s.t = t_;
+            s.y = tr == &c.lo ? y_lo_ : y_hi_;
+            tr->load(s);
+        }
+        dt_ = T(-1);
+        try {
+            fn(c);
+        } catch (...) {
+            pull();
+            throw;
+        }
+        pull();
+    }
+    void pull() noexcept {
+        t_ = cold_->lo.time();
+        y_lo_ = cold_->lo.value();
+        y_hi_ = cold_->hi.value();
+        dt_ = T(-1);
+    }
+    /// Enables the inline step for dt when both bounds move in one cell that has one below, from
+    /// values inside the padded cell (what try_constant_step requires); its factors are the ones
+    /// try_constant_step caches.
+    void share_step(T dt) {
+        cold_state& c = *cold_;
+        const int k = c.lo.cell_index();
+        if (c.lo.holding() || c.hi.holding() || c.hi.cell_index() != k || !c.engine.cells().has_below(k)) return;
+        if (c.lo_cache.cell != k || c.lo_cache.dt != dt) c.lo_cache = {k, dt, detail::constant_step_of(c.engine.cells().at(k), dt)};
+        const detail::constant_step<T>& s = c.lo_cache.step;
+        if (!(y_lo_ >= s.y_min && y_lo_ <= s.y_max && y_hi_ >= s.y_min && y_hi_ <= s.y_max)) return;
+        step_ = {s.decay, s.integral, s.k_lower, s.k_upper, s.up, s.dn};
+        dt_ = dt;
+    }
+    /// The engine for the resistance (a new partition), the bounds at (t0, [y_lo, y_hi]).
     void init(T t0, T y_lo, T y_hi) {
+        cold_state& c = *cold_;
         // The time scale only enters the strip measure where R' is tiny (options.horizon).
-        engine_type e = detail::make_engine<T>(r_, options_, T(3600));
+        engine_type e = detail::make_engine<T>(c.r, c.opts, T(3600));
         e.require_start(y_lo, "y0");
         const int k = e.start(y_lo, T(0));
-        engine_ = std::move(e);
-        seat(t0, y_lo, y_hi, k, engine_.locate(y_hi));
+        c.engine = std::move(e);
+        seat(t0, y_lo, y_hi, k, c.engine.locate(y_hi));
     }
     void seat(T t0, T y_lo, T y_hi, int k_lo, int k_hi) {
-        lo_ = engine_.bound_at(bound::lower, t0, y_lo, k_lo);
-        hi_ = engine_.bound_at(bound::upper, t0, y_hi, k_hi);
-        lo_cache_ = {};
-        hi_cache_ = {};
+        cold_state& c = *cold_;
+        c.lo = c.engine.bound_at(bound::lower, t0, y_lo, k_lo);
+        c.hi = c.engine.bound_at(bound::upper, t0, y_hi, k_hi);
+        c.lo_cache = {};
+        c.hi_cache = {};
+        pull();
     }
     void seat(T t0, T y_lo, T y_hi, int k) { seat(t0, y_lo, y_hi, k, k); }
     void check_step(T dt, T force) const {
@@ -144,11 +234,15 @@ private:
         if (!detail::is_finite(force)) throw invalid_argument(detail::message("forcing F = ", force, " at t = ", time(), " is not finite"));
     }
 
-    R r_;
-    options options_;
-    engine_type engine_;   // copies share its partition
-    tracker_type lo_, hi_; // seated on engine_'s partition
-    typename tracker_type::step_cache lo_cache_, hi_cache_;
+    /// detail::constant_step without the padded cell (tested once, in share_step).
+    struct inline_step {
+        T decay, integral, k_lower, k_upper, up, dn;
+    };
+    // Inline: what a constant step reads and writes.
+    T t_ = T(0), y_lo_ = T(0), y_hi_ = T(0);
+    T dt_ = T(-1);       // step_ is for this dt (-1: use the trackers)
+    inline_step step_{}; // both bounds' cell for dt_
+    std::unique_ptr<cold_state> cold_;
 };
 
 template <class R, class T>
