@@ -3,7 +3,7 @@
 // changes every 500 steps of 0.1 s (random engine levels, fixed seed), width_tol 1e-3 m/s.
 //   stepper/single/mixed:      a std::vector of 10,000 sectan::stepper, one per hull
 //   stepper/euler/mixed:       explicit Euler over the same ships (u += dt (F - d_i u^2)), same run
-//   stepper/fleet_mixed/mixed: sectan::mixed_fleet (one normalised partition for all hulls)
+//   stepper/fleet_mixed/mixed: sectan::mixed_fleet (<sectan/fleet/mixed.hpp>: one normalised partition for all hulls)
 //   stepper/fleet/steady_mixed, stepper/euler/steady_mixed: one hull (d of the KCS), the same
 //                              forcing levels, so the one-hull fleet is timed next to the mixed one
 // Counters as in bench_stepper.cpp (items_per_second = ship-steps/s). Checked after the timed loop:
@@ -13,10 +13,7 @@
 
 #include <sectan/sectan.hpp> // first: the core before the stepping headers
 #include <sectan/fleet.hpp>
-#if __has_include(<sectan/mixed_fleet.hpp>)
-#include <sectan/mixed_fleet.hpp>
-#define SECTAN_BENCH_MIXED_FLEET 1
-#endif
+#include <sectan/fleet/mixed.hpp>
 #include <sectan/ship/hulls.hpp>
 #include <sectan/stepper.hpp>
 
@@ -122,7 +119,6 @@ void bm_fleet_one(benchmark::State& st) {
     set_counters(st, static_cast<double>(step) * s.n);
 }
 
-#ifdef SECTAN_BENCH_MIXED_FLEET
 void bm_fleet_mixed(benchmark::State& st) {
     const mixed_ships s(static_cast<int>(st.range(0)), false);
     const Eigen::ArrayXd d = Eigen::Map<const Eigen::ArrayXd>(s.d.data(), s.n);
@@ -143,15 +139,12 @@ void bm_fleet_mixed(benchmark::State& st) {
     }
     set_counters(st, static_cast<double>(step) * s.n);
 }
-#endif
 
 void add(const sectan_bench::config& c) {
     const int n = 10000;
     sectan_bench::finish(benchmark::RegisterBenchmark("stepper/single/mixed", bm_steppers), c)->Arg(n);
     sectan_bench::finish(benchmark::RegisterBenchmark("stepper/euler/mixed", bm_euler, false), c)->Arg(n);
-#ifdef SECTAN_BENCH_MIXED_FLEET
     sectan_bench::finish(benchmark::RegisterBenchmark("stepper/fleet_mixed/mixed", bm_fleet_mixed), c)->Arg(n);
-#endif
     sectan_bench::finish(benchmark::RegisterBenchmark("stepper/fleet/steady_mixed", bm_fleet_one), c)->Arg(n);
     sectan_bench::finish(benchmark::RegisterBenchmark("stepper/euler/steady_mixed", bm_euler, true), c)->Arg(n);
 }

@@ -77,6 +77,14 @@ template <class T>
     return T(1e3) * T(terms) * unit_roundoff<T>;
 }
 
+/// [hull-map] a mixed-hull fleet's change of variables y = c z (fleet/mixed.hpp): y0 (1/c), F (1/c)
+/// and c (z -+ A) make two roundings each, the allowance's own update a handful.
+template <class T>
+inline const T hull_map = T(4) * unit_roundoff<T>;
+/// [hull-map] |d c^(l-1) - 1| beyond its computed value: pow within a few ulps, one product.
+template <class T>
+inline const T hull_scale = T(16) * unit_roundoff<T>;
+
 /// [closed-form] Outward allowance for y = y_s e + g i0 (+ the line's shift i0), |g| <= g_max.
 template <class T>
 [[nodiscard]] inline T closed_form_allowance(T y_s, T e, T g_max, T shift, T i0) noexcept {
