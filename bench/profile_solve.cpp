@@ -3,12 +3,20 @@
 //
 //   valgrind --tool=callgrind build/bench/bench/sectan_profile_solve example1 1e-4 20
 //   valgrind --tool=callgrind build/bench/bench/sectan_profile_solve ship 1e-4 30
+//   (also example1_lambda: the forcing as a plain lambda; tanker22: the l = 2.2 hour with its 3600
+//   outputs; mixed / mixed_fleet: 1,000 steppers of different hulls / a mixed_fleet, SOLVES steps)
 //
 // example1: y' + y^2 = t^2 + 1, y(0) = 4 on [0, 4], then lower/upper at 40 times; ship: the
 // six-order engine run of bench/workloads.hpp, solve only (no outputs).
 #include "workloads.hpp"
 
-#include <sectan/sectan.hpp>
+#include <sectan/sectan.hpp> // first: the core before the stepping headers
+#include <sectan/fleet/mixed.hpp>
+#include <sectan/stepper.hpp>
+
+#include <cmath>
+#include <random>
+#include <vector>
 
 #include <cstdio>
 #include <cstdlib>
@@ -16,7 +24,7 @@
 
 int main(int argc, char** argv) {
     if (argc != 4) {
-        std::fprintf(stderr, "usage: %s example1|ship WIDTH_TOL SOLVES\n", argv[0]);
+        std::fprintf(stderr, "usage: %s example1|example1_lambda|ship|tanker22 WIDTH_TOL SOLVES\n", argv[0]);
         return 2;
     }
     const std::string which = argv[1];
@@ -24,6 +32,32 @@ int main(int argc, char** argv) {
     o.width_tol = std::atof(argv[2]);
     const int solves = std::atoi(argv[3]);
     double sink = 0;
+    if (which == "mixed" || which == "mixed_fleet") {
+        // bench/bench_mixed.cpp's ships (1,000 here): hulls d_i u^2 over a factor 16, forcing
+        // changing every 500 steps of 0.1 s; SOLVES is the number of steps.
+        const int n = 1000;
+        std::mt19937 rng(15);
+        std::uniform_real_distribution<double> unit(0.0, 1.0);
+        Eigen::ArrayXd d(n), y0(n), f(n);
+        for (int i = 0; i < n; ++i) d(i) = 7.9e-5 * std::exp2(4.0 * unit(rng) - 2.0);
+        std::vector<Eigen::ArrayXd> levels(16, Eigen::ArrayXd(n));
+        for (auto& l : levels)
+            for (int i = 0; i < n; ++i) l(i) = 5e-3 * (0.2 + 0.8 * unit(rng));
+        y0 = (levels[0] / d).sqrt();
+        if (which == "mixed") {
+            std::vector<sectan::stepper<double, sectan::power_law<double>>> v;
+            for (int i = 0; i < n; ++i) v.emplace_back(sectan::power_law<double>{d(i), 2.0}, y0(i), o);
+            for (int k = 0; k < solves; ++k)
+                for (int i = 0; i < n; ++i) v[static_cast<std::size_t>(i)].step(0.1, levels[static_cast<std::size_t>(k / 500 % 16)](i));
+            for (const auto& x : v) sink += x.width();
+        } else {
+            sectan::mixed_fleet<double> fl(d, 2.0, y0, o);
+            for (int k = 0; k < solves; ++k) fl.step(0.1, levels[static_cast<std::size_t>(k / 500 % 16)]);
+            sink += fl.width().sum();
+        }
+        std::printf("%s width_tol %s: %d steps of %d ships, checksum %.17g\n", which.c_str(), argv[2], solves, n, sink);
+        return 0;
+    }
     std::size_t segments = 0;
     for (int i = 0; i < solves; ++i) {
         if (which == "example1") {
@@ -37,8 +71,21 @@ int main(int argc, char** argv) {
             const auto s = sectan::solve(w.resistance(), w.forcing(), 0.0, w.y0(), w.t_end(), o);
             sink += s.max_width();
             segments = s.segments(sectan::bound::lower).size() + s.segments(sectan::bound::upper).size();
+        } else if (which == "example1_lambda") {
+            using w = sectan_bench::example1;
+            const auto s = sectan::solve(w::resistance(), w::forcing_lambda(), w::t0, w::y0, w::t_end, o);
+            const Eigen::ArrayXd ts = Eigen::ArrayXd::LinSpaced(40, 0.1, 4.0);
+            sink += s.lower(ts).sum() + s.upper(ts).sum() + s.max_width();
+            segments = s.segments(sectan::bound::lower).size() + s.segments(sectan::bound::upper).size();
+        } else if (which == "tanker22") {
+            const sectan_bench::tanker_run w;
+            const auto s = sectan::solve(w.resistance(), w.forcing(), 0.0, w.y0(), w.t_end(), o);
+            const std::vector<double> tv = w.times();
+            const Eigen::ArrayXd ts = Eigen::Map<const Eigen::ArrayXd>(tv.data(), static_cast<Eigen::Index>(tv.size()));
+            sink += s.lower(ts).sum() + s.upper(ts).sum() + s.max_width();
+            segments = s.segments(sectan::bound::lower).size() + s.segments(sectan::bound::upper).size();
         } else {
-            std::fprintf(stderr, "unknown workload '%s' (example1 or ship)\n", which.c_str());
+            std::fprintf(stderr, "unknown workload '%s' (example1, example1_lambda, ship or tanker22)\n", which.c_str());
             return 2;
         }
     }

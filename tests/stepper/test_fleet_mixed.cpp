@@ -131,10 +131,11 @@ TEST_CASE("mixed_fleet is the normalised fleet mapped back with the allowance, a
         overlap += h.upper() >= lo(i) && h.lower() <= hi(i);
         CHECK(fl.normalised().lower()(i) == z.lower());
         CHECK(fl.normalised().upper()(i) == z.upper());
-        // The allowance: positive, and tiny (a few ulps of the speed over 600 steps).
-        const double c = fl.scale()(i), a = fl.allowance()(i);
+        // The allowance: positive, and tiny (one for all ships, from the largest z and G: ~1e-12 m/s
+        // for the largest c here after 600 steps).
+        const double c = fl.scale()(i), a = fl.allowance();
         CHECK(a > 0.0);
-        CHECK(c * a <= 1e-12 * (1.0 + hi(i)));
+        CHECK(c * a <= 1e-10 * (1.0 + hi(i)));
         // Mapped back outward by c A plus the hull-map pad, no more.
         const double lo_exact = c * (z.lower() - a), hi_exact = c * (z.upper() + a);
         const double slack = 8 * u * (std::abs(lo_exact) + std::abs(hi_exact)) + 1e-300;

@@ -14,11 +14,12 @@
 // kappa = d c^(l-1) is 1 only up to a few ulps. The true z therefore solves z' = G - z^l + p with
 // G the rounded F/c and |p| <= eps = hull_map |G| + delta |z|^l, delta >= |kappa - 1|. Where z^l
 // is increasing (z >= 0, or any z for odd l), two solutions of z' = G - z^l never move apart, so p
-// moves the true z at most eps dt per step from one the fleet brackets: each ship carries an
-// allowance A (starting at the rounding of y0/c) that grows by eps dt a step (for even l with a
-// bound below 0, also by the Gronwall factor of z^l's one-sided Lipschitz constant), and the
-// brackets in y are c (z_lo - A) and c (z_hi + A), rounded outward. |z|^l over a step is bounded by the bracket's ends (the true
-// speed is monotone under constant forcing) without a pow (max(1, M)-wise integer powers).
+// moves the true z at most eps dt per step from one the fleet brackets: an allowance A in z (one
+// for all ships, from maxima over them; it starts at the rounding of y0/c) grows by eps dt a step
+// (for even l with a bound below 0, also by the Gronwall factor of z^l's one-sided Lipschitz
+// constant), and the brackets in y are c (z_lo - A) and c (z_hi + A), rounded outward. |z|^l over
+// a step is bounded by the bracket's ends (the true speed is monotone under constant forcing)
+// without a pow (integer powers of the bound M, floor(l) below 1, ceil(l) above).
 // docs/method.md, "Rounding pads" [hull-map], has the argument in full.
 #pragma once
 
@@ -60,16 +61,21 @@ public:
         const Eigen::Index n = size();
         if (force.size() != n)
             throw invalid_argument(detail::message("mixed_fleet::step: ", force.size(), " forcing values for ", n, " ships"));
+        // G = F (1/c) and max |G| in one pass (a NaN only spoils g_max, and is refused next).
         g_ = force * r_;
         if (!detail::all_finite(g_.data(), static_cast<int>(n)))
             for (Eigen::Index i = 0; i < n; ++i)
                 if (!detail::is_finite(g_(i)))
                     throw invalid_argument(detail::message("mixed_fleet::step: force(", i, ") = ", force(i), " at t = ", time(),
                                                            detail::is_finite(force(i)) ? ": F/c overflows" : " is not finite"));
-        m_ = inner_.lower().abs().max(inner_.upper().abs());
-        if (even_l_) lo_start_ = inner_.lower();
+        const T g_max = g_.maxCoeff(), g_min = g_.minCoeff(); // g_ is still in the cache
+        // Speeds below 0 only after a negative forcing: then (integer l) the bracket's lowest
+        // value before and after the step bounds how far below 0 anything goes.
+        const bool below = integer_l_ && (astern_ || g_min < T(0));
+        const T lo_start = below ? inner_.lower().minCoeff() : T(0);
         inner_.step(dt, g_);
-        grow_allowance(dt);
+        astern_ = astern_ || g_min < T(0);
+        grow_allowance(dt, std::max(g_max, -g_min), g_max, below ? std::min(lo_start, inner_.lower().minCoeff()) : T(0), below);
     }
 
     [[nodiscard]] T time() const noexcept { return inner_.time(); }
@@ -85,9 +91,9 @@ public:
     [[nodiscard]] array mid() const { return (lower() + upper()) / T(2); }
     [[nodiscard]] array width() const { return upper() - lower(); }
     [[nodiscard]] Eigen::Index size() const noexcept { return inner_.size(); }
-    /// c_i = d_i^(-1/(l-1)) as rounded (y = c z), and the allowance A_i in z.
+    /// c_i = d_i^(-1/(l-1)) as rounded (y = c z), and the allowance A in z (one for all ships).
     [[nodiscard]] const array& scale() const noexcept { return c_; }
-    [[nodiscard]] const array& allowance() const noexcept { return a_; }
+    [[nodiscard]] T allowance() const noexcept { return a_; }
     /// The normalised fleet's width_tol: min_i width_tol / c_i.
     [[nodiscard]] T normalised_width_tol() const noexcept { return tol_z_; }
     /// The one-hull fleet in z (its layout, intervals, slow_last_step, ...).
@@ -159,57 +165,66 @@ private:
             throw invalid_argument(detail::message("mixed_fleet: width_tol = ", tol, " divided by the largest scale c = ", c_.maxCoeff(),
                                                    " is not a usable tolerance"));
         const array z0 = y0 * r_;
-        a_ = pad * z0 + std::numeric_limits<T>::min(); // |z0 - y0/c| (z0 >= 0)
+        a_ = pad * z0.maxCoeff() + std::numeric_limits<T>::min(); // >= |z0 - y0/c| (z0 >= 0)
+        z_top_ = z0.maxCoeff();
         options oz = o;
         oz.width_tol = static_cast<double>(tol_z_);
         g_.resize(n);
-        m_.resize(n);
-        lo_start_.resize(n);
         return inner_type(power_law<T>{T(1), l}, z0, oz, t0, layout);
     }
 
-    /// A := (A + eps dt) f with eps = hull_map |G| + delta max|z|^l over the step and f = 1 where
-    /// z^l is increasing on everything the step touches, else (even l with a bound below 0) the
-    /// Gronwall factor e^(L dt) <= 1 + 2 L dt, L = l max|z|^(l-1) (see the header).
-    void grow_allowance(T dt) {
+    /// A := (A + eps dt) f with eps = hull_map max|G| + delta max|z|^l over the step and every
+    /// ship, f = e^(L dt) <= 1 + 2 L dt with L = l N^(l-1) the one-sided Lipschitz constant of
+    /// -z^l where speeds reach N below 0 (even l only; z^l is increasing elsewhere). max |z|
+    /// comes without a pass over the ships: every true speed stays below the largest start or the
+    /// largest equilibrium (g_max / kappa)^(1/l) seen (z_top_), and (after a negative forcing) above
+    /// the bracket's lowest value minus A, so one allowance serves all ships (see the header).
+    void grow_allowance(T dt, T g_abs, T g_max, T lo_min, bool below) {
+        using std::pow;
         const T grow = T(1) + pad;
-        const T tiny = std::numeric_limits<T>::min();
-        const T* lo = inner_.lower().data();
-        const T* hi = inner_.upper().data();
-        const int n = static_cast<int>(size());
-        bool ok = true;
-        for (int i = 0; i < n; ++i) {
-            const T base = std::max(m_(i), std::max(std::abs(lo[i]), std::abs(hi[i]))) + a_(i);
-            const T slack = dt * (pad * std::abs(g_(i)) + delta_) * T(2) + tiny;
-            const T mm = base * (T(1) + T(0x1p-20)) + slack; // > the true max |z| over the step (checked below)
-            T p = T(1); // mm^(floor(l) - 1)
-            for (int k = 1; k < m_lo_; ++k) p *= mm;
-            T pl = p * mm; // max |z|^l <= mm^ceil(l) above 1, mm^floor(l) below
-            if (!integer_l_ && mm >= T(1)) pl *= mm;
-            const T eps = (pad * std::abs(g_(i)) + delta_ * pl * (T(1) + T(m_hi_ + 2) * pad)) * grow;
-            const T step = dt * eps;
-            ok &= step < base * T(0x1p-20) + slack;
-            T next = (a_(i) + step) * grow;
-            if (even_l_ && !(std::min(lo_start_(i), lo[i]) - next * T(4) >= T(0))) {
-                const T ldt = l_ * p * dt * grow; // L dt (l is an integer here: p = mm^(l-1))
-                ok &= ldt <= T(1);
-                next = next * (T(1) + T(2) * ldt) * grow * grow;
-            }
-            a_(i) = next;
+        if (g_max > T(0)) { // pow within a few ulps, 1/l rounded (x^(1/l) moves by |ln x| ulps of it)
+            using std::abs;
+            using std::log;
+            const T x = g_max * grow / (T(1) - delta_);
+            z_top_ = std::max(z_top_, pow(x, T(1) / l_) * (T(1) + T(8) * pad * (T(1) + abs(log(x)))));
+        }
+        // How far below 0 the true speeds or the fleet's solutions may be (see the header).
+        const T reach = below ? std::max(T(0), -lo_min) + a_ : T(2) * a_;
+        const T base = std::max(z_top_, reach) + a_;
+        const T slack = dt * (pad * g_abs + delta_) * T(2) + std::numeric_limits<T>::min();
+        const T mm = base * (T(1) + T(0x1p-20)) + slack; // > the true max |z| over the step (checked below)
+        T p = T(1);                                       // mm^(floor(l) - 1)
+        for (int k = 1; k < m_lo_; ++k) p *= mm;
+        T pl = p * mm; // max |z|^l <= mm^ceil(l) above 1, mm^floor(l) below
+        if (!integer_l_ && mm >= T(1)) pl *= mm;
+        const T eps = (pad * g_abs + delta_ * pl * (T(1) + T(m_hi_ + 2) * pad)) * grow;
+        const T step = dt * eps;
+        bool ok = step < base * T(0x1p-20) + slack;
+        T next = (a_ + step) * grow;
+        if (even_l_) {
+            const T n_below = (below ? std::max(T(0), -lo_min) : T(0)) + T(4) * next;
+            T q = T(1); // n_below^(l-1)
+            for (int k = 1; k < m_lo_; ++k) q *= n_below;
+            const T ldt = l_ * q * dt * grow * grow;
+            ok &= ldt <= T(1);
+            next = next * (T(1) + T(2) * ldt) * grow * grow;
         }
         if (!ok)
-            throw solver_error(detail::message("mixed_fleet: at t = ", time(), " a ship's normalised bracket is too large or too far below 0 "
-                                               "for the rounding allowance (the mixed-hull mode is for ships going ahead; use a stepper "
-                                               "with signed_power_law astern)"));
+            throw solver_error(detail::message("mixed_fleet: at t = ", time(), " a normalised speed reaches |z| = ", base,
+                                               ": too large for the rounding allowance (the mixed-hull mode is for ships going "
+                                               "ahead; use a stepper with signed_power_law astern)"));
+        a_ = next;
     }
 
     // Set by make_inner (declared first: initialised before inner_).
     T l_ = T(2), delta_ = T(0), tol_z_ = T(0);
     int m_lo_ = 2, m_hi_ = 2;
     bool integer_l_ = true, even_l_ = true;
-    array c_, r_;           // c_i and 1/c_i as rounded
-    array a_;               // the allowance in z per ship
-    array g_, m_, lo_start_; // scratch: the forcing in z, the bracket's magnitude and (even l) lower bound before the step
+    array c_, r_;     // c_i and 1/c_i as rounded
+    T a_ = T(0);      // the allowance in z, for every ship
+    T z_top_ = T(0);      // above every true z so far: the largest z0 or equilibrium of a forcing
+    bool astern_ = false; // a negative forcing has been seen
+    array g_;         // scratch: the forcing in z
     inner_type inner_;
 };
 
