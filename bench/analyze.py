@@ -387,15 +387,19 @@ def main():
                 md.append(f"| {sc} | {r['variant']} | {fmt(ips)} | {1e9 / ips:.1f} | {fmt(slower)} | "
                           f"{'yes' if ips >= 5e7 else 'no'} | {'n/a' if r['variant'] == 'euler' or slower is None else ('yes' if slower <= 4 else 'no')} |")
         md.append("")
-    mixed = {f"{r['variant']}/{r['value']}": r["extra"]["items_per_second"] for r in st if r["value"] in ("mixed", "steady_mixed")}
+    mixed = {f"{r['variant']}/{r['value']}": r["extra"]["items_per_second"] for r in st
+             if r["value"] in ("mixed", "steady_mixed") or (r["value"] == "steady" and r["variant"] in ("fleet", "euler"))}
     if mixed:
         md.append("\nMixed hulls (issue 15, bench/bench_mixed.cpp): 10,000 ships, each its own d_i u^2, forcing changing every "
                   "500 steps of 0.1 s, width_tol 1e-3; Euler over the same ships in the same run.\n")
         md.append("| form | ship-steps/s | ns per ship-step | x Euler | target |")
         md.append("|---|---|---|---|---|")
-        rows_m = [("10,000 steppers, each its own hull", "single/mixed", "euler/mixed", lambda x, e: x >= 5e7 and e <= 8, ">= 5e7/s and <= 8x Euler"),
+        yn = lambda b: "yes" if b else "no"
+        rows_m = [("10,000 steppers, each its own hull", "single/mixed", "euler/mixed",
+                   lambda x, e: f">= 5e7/s: {yn(x >= 5e7)}; <= 8x Euler: {yn(e <= 8)}", ""),
                   ("mixed_fleet (one normalised partition)", "fleet_mixed/mixed", "euler/mixed", None, ""),
-                  ("fleet of one hull, same forcing", "fleet/steady_mixed", "euler/steady_mixed", lambda x, e: x >= 5e8, ">= 5e8/s"),
+                  ("fleet of one hull, same forcing", "fleet/steady_mixed", "euler/steady_mixed", None, ""),
+                  ("fleet of one hull, `stepper/fleet/steady` (issue 5)", "fleet/steady", "euler/steady", lambda x, e: f">= 5e8/s: {yn(x >= 5e8)}", ""),
                   ("Euler, each its own d_i", "euler/mixed", None, None, ""),
                   ("Euler, one d", "euler/steady_mixed", None, None, "")]
         for label, key, ref, ok, target in rows_m:
@@ -404,7 +408,7 @@ def main():
             ips = mixed[key]
             x = mixed[ref] / ips if ref in mixed else None
             summary.setdefault("mixed", {})[key] = {"ship_steps_per_second": ips, "x_euler": x}
-            verdict = f"{target}: {'yes' if ok(ips, x) else 'no'}" if ok and x is not None else target
+            verdict = ok(ips, x) if ok and x is not None else target
             md.append(f"| {label} | {fmt(ips)} | {1e9 / ips:.2f} | {fmt(x)} | {verdict} |")
         if "fleet_mixed/mixed" in mixed and "fleet/steady_mixed" in mixed:
             md.append(f"\nThe mixed fleet takes {mixed['fleet/steady_mixed'] / mixed['fleet_mixed/mixed']:.2f}x the time of the one-hull fleet"
