@@ -1,5 +1,5 @@
 // sectan benchmarks, suite "mixed" (issue 15, item 3): 10,000 *different* hulls, each ship its own
-// R = d_i u^2 (d_i spread over a factor 4 around the KCS hull's), constant forcing per ship that
+// R = d_i u^2 (d_i from d_KCS / 4 to 4 d_KCS), constant forcing per ship that
 // changes every 500 steps of 0.1 s (random engine levels, fixed seed), width_tol 1e-3 m/s.
 //   stepper/single/mixed:      a std::vector of 10,000 sectan::stepper, one per hull
 //   stepper/euler/mixed:       explicit Euler over the same ships (u += dt (F - d_i u^2)), same run
@@ -7,8 +7,8 @@
 //   stepper/fleet/steady_mixed, stepper/euler/steady_mixed: one hull (d of the KCS), the same
 //                              forcing levels, so the one-hull fleet is timed next to the mixed one
 // Counters as in bench_stepper.cpp (items_per_second = ship-steps/s). Checked after the timed loop:
-// every bracket ordered and within width_tol (+ the mixed fleet's documented allowance), the mixed
-// fleet containing per-hull steppers' brackets' midpoints within their widths for a sample.
+// every bracket ordered and within width_tol (+ 1e-9 relative for the mixed fleet's allowance), and
+// the mixed fleet's brackets overlapping per-hull steppers' for a sample (both hold the true speed).
 #include "harness.hpp"
 
 #include <sectan/sectan.hpp> // first: the core before the stepping headers

@@ -59,33 +59,29 @@ int main(int argc, char** argv) {
         return 0;
     }
     std::size_t segments = 0;
+    // One solve (+ the bracket at `ts` when given): the checksum and segment count of it.
+    auto run = [&](const auto& r, const auto& f, double t0, double y0, double t_end, const Eigen::ArrayXd& ts) {
+        const auto s = sectan::solve(r, f, t0, y0, t_end, o);
+        sink += (ts.size() ? s.lower(ts).sum() + s.upper(ts).sum() : 0.0) + s.max_width();
+        segments = s.segments(sectan::bound::lower).size() + s.segments(sectan::bound::upper).size();
+    };
+    using e1 = sectan_bench::example1;
+    const Eigen::ArrayXd e1_ts = Eigen::ArrayXd::LinSpaced(40, 0.1, 4.0);
+    const sectan_bench::ship_run ship;
+    const sectan_bench::tanker_run tanker;
+    const std::vector<double> tanker_tv = tanker.times();
+    const Eigen::ArrayXd tanker_ts = Eigen::Map<const Eigen::ArrayXd>(tanker_tv.data(), static_cast<Eigen::Index>(tanker_tv.size()));
     for (int i = 0; i < solves; ++i) {
         if (which == "example1") {
-            using w = sectan_bench::example1;
-            const auto s = sectan::solve(w::resistance(), w::forcing(), w::t0, w::y0, w::t_end, o);
-            const Eigen::ArrayXd ts = Eigen::ArrayXd::LinSpaced(40, 0.1, 4.0);
-            sink += s.lower(ts).sum() + s.upper(ts).sum() + s.max_width();
-            segments = s.segments(sectan::bound::lower).size() + s.segments(sectan::bound::upper).size();
-        } else if (which == "ship") {
-            const sectan_bench::ship_run w;
-            const auto s = sectan::solve(w.resistance(), w.forcing(), 0.0, w.y0(), w.t_end(), o);
-            sink += s.max_width();
-            segments = s.segments(sectan::bound::lower).size() + s.segments(sectan::bound::upper).size();
+            run(e1::resistance(), e1::forcing(), e1::t0, e1::y0, e1::t_end, e1_ts);
         } else if (which == "example1_lambda") {
-            using w = sectan_bench::example1;
-            const auto s = sectan::solve(w::resistance(), w::forcing_lambda(), w::t0, w::y0, w::t_end, o);
-            const Eigen::ArrayXd ts = Eigen::ArrayXd::LinSpaced(40, 0.1, 4.0);
-            sink += s.lower(ts).sum() + s.upper(ts).sum() + s.max_width();
-            segments = s.segments(sectan::bound::lower).size() + s.segments(sectan::bound::upper).size();
+            run(e1::resistance(), e1::forcing_lambda(), e1::t0, e1::y0, e1::t_end, e1_ts);
+        } else if (which == "ship") {
+            run(ship.resistance(), ship.forcing(), 0.0, ship.y0(), ship.t_end(), Eigen::ArrayXd());
         } else if (which == "tanker22") {
-            const sectan_bench::tanker_run w;
-            const auto s = sectan::solve(w.resistance(), w.forcing(), 0.0, w.y0(), w.t_end(), o);
-            const std::vector<double> tv = w.times();
-            const Eigen::ArrayXd ts = Eigen::Map<const Eigen::ArrayXd>(tv.data(), static_cast<Eigen::Index>(tv.size()));
-            sink += s.lower(ts).sum() + s.upper(ts).sum() + s.max_width();
-            segments = s.segments(sectan::bound::lower).size() + s.segments(sectan::bound::upper).size();
+            run(tanker.resistance(), tanker.forcing(), 0.0, tanker.y0(), tanker.t_end(), tanker_ts);
         } else {
-            std::fprintf(stderr, "unknown workload '%s' (example1, example1_lambda, ship or tanker22)\n", which.c_str());
+            std::fprintf(stderr, "unknown workload '%s' (example1, example1_lambda, ship, tanker22, mixed or mixed_fleet)\n", which.c_str());
             return 2;
         }
     }

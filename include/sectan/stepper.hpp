@@ -13,11 +13,11 @@
 // steppers of different hulls streams through contiguous memory; the resistance, options,
 // partition and the two trackers sit behind one pointer and are only used when the bounds are in
 // different cells, hold, cross or the dt changes (the trackers' time and values are then synced
-// from the inline copy, so every result is bit for bit what the trackers alone compute). The partition of y is
-// shared by copies of a stepper: it is append-only and path-independent (the same cells whatever
-// order they are created in), so a copy growing it cannot change what another copy sees. Prebuild
-// the speed range with prebuild() to keep every step free of allocation; growing a shared
-// partition from several threads at once is not safe.
+// from the inline copy, so every result is bit for bit what the trackers alone compute). The
+// partition of y is shared by copies of a stepper: it is append-only and path-independent (the
+// same cells whatever order they are created in), so a copy growing it cannot change what another
+// copy sees. Prebuild the speed range with prebuild() to keep every step free of allocation;
+// growing a shared partition from several threads at once is not safe.
 #pragma once
 
 #include <sectan/concepts.hpp>
@@ -41,7 +41,8 @@ class stepper {
 
 public:
     /// A bracket at y(t0) = y0 (width 0). options as for sectan::solve.
-    stepper(R r, T y0, const options& o = {}, T t0 = T(0)) : cold_(std::make_unique<cold_state>(cold_state{std::move(r), o, {}, {}, {}, {}, {}})) {
+    stepper(R r, T y0, const options& o = {}, T t0 = T(0))
+        : cold_(std::make_unique<cold_state>(cold_state{std::move(r), o, {}, {}, {}, {}, {}})) {
         detail::require_finite_arg(t0, "t0");
         init(t0, y0, y0);
     }
@@ -155,7 +156,8 @@ public:
         pull();
     }
 
-    stepper(const stepper& o) : t_(o.t_), y_lo_(o.y_lo_), y_hi_(o.y_hi_), dt_(o.dt_), step_(o.step_), cold_(std::make_unique<cold_state>(*o.cold_)) {}
+    stepper(const stepper& o)
+        : t_(o.t_), y_lo_(o.y_lo_), y_hi_(o.y_hi_), dt_(o.dt_), step_(o.step_), cold_(std::make_unique<cold_state>(*o.cold_)) {}
     stepper(stepper&&) noexcept = default;
     stepper& operator=(const stepper& o) { return *this = stepper(o); }
     stepper& operator=(stepper&&) noexcept = default;

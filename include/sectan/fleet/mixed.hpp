@@ -61,7 +61,7 @@ public:
         const Eigen::Index n = size();
         if (force.size() != n)
             throw invalid_argument(detail::message("mixed_fleet::step: ", force.size(), " forcing values for ", n, " ships"));
-        // G = F (1/c) and max |G| in one pass (a NaN only spoils g_max, and is refused next).
+        // G = F (1/c); a forcing that is not finite, or whose G is not, is refused before any ship moves.
         g_ = force * r_;
         if (!detail::all_finite(g_.data(), static_cast<int>(n)))
             for (Eigen::Index i = 0; i < n; ++i)
