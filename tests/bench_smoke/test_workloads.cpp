@@ -93,3 +93,30 @@ TEST_CASE("the sampled thrust is 3600 reproducible samples and its CVODE referen
         if (!(sol.lower(ts[i]) <= ref[i] + 1e-13 && ref[i] - 1e-13 <= sol.upper(ts[i]))) ++outside;
     CHECK(outside == 0);
 }
+
+TEST_CASE("the tanker hour's CVODE reference (bench/tanker.cpp) reproduces the Riccati solution at l = 2 and lies in a sectan bracket at l = 2.2",
+          "[bench][workloads]") {
+    sectan::cvode::options o; // what tanker.cpp uses
+    o.rtol = 1e-13;
+    o.atol = 1e-16;
+    o.max_steps = 1'000'000;
+    const auto ts = sb::tanker_run::times();
+    REQUIRE(ts.size() == 3600);
+    sb::tanker_run two;
+    two.exponent = 2.0;
+    const auto ex = sb::ship_run{}.exact(ts);
+    const auto y2 = sectan::cvode::solve(two.resistance(), two.forcing(), 0.0, two.y0(), ts, o);
+    double worst = 0;
+    for (std::size_t i = 0; i < ts.size(); ++i) worst = std::max(worst, std::abs(y2[i] - ex[i]));
+    CHECK(worst < 1e-9);
+    const sb::tanker_run w; // l = 2.2
+    const auto y = sectan::cvode::solve(w.resistance(), w.forcing(), 0.0, w.y0(), ts, o);
+    sectan::options so;
+    so.width_tol = 1e-6;
+    const auto sol = sectan::solve(w.resistance(), w.forcing(), 0.0, w.y0(), w.t_end(), so);
+    int outside = 0;
+    for (std::size_t i = 0; i < ts.size(); ++i)
+        if (!(sol.lower(ts[i]) <= y[i] + 1e-10 && y[i] - 1e-10 <= sol.upper(ts[i]))) ++outside;
+    CHECK(outside == 0);
+    CHECK(*std::max_element(y.begin(), y.end()) > 5.0); // the orders reach ~6.5 m/s at l = 2.2
+}
