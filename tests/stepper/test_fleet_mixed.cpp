@@ -208,3 +208,29 @@ TEST_CASE("mixed_fleet refuses bad hulls, exponents, start values and options wi
     const std::vector<law> mixed_l = {{7.9e-5, 2.0}, {1e-4, 2.0}, {2e-4, 2.2}};
     CHECK_THROWS_WITH((sectan::mixed_fleet<double>(mixed_l, y0, o)), SECTAN_CATCH_CONTAINS("hull 2 has l = 2.2") && SECTAN_CATCH_CONTAINS("but hull 0 has l = 2: a mixed-hull fleet needs one shared exponent"));
 }
+
+// (float is left out: the normalised tolerance, min_i width_tol / c_i, is finer than float cells
+// resolve at these speeds, as for a float stepper at that tolerance.)
+TEMPLATE_TEST_CASE("mixed_fleet in long double contains the Riccati solution", "", long double) {
+    using T = TestType;
+    using arr = Eigen::Array<T, Eigen::Dynamic, 1>;
+    const scenario s(2.0, 40, 600, 9u);
+    sectan::options o;
+    o.width_tol = 1e-2;
+    const arr d = s.d.cast<T>(), y0 = s.y0.cast<T>();
+    sectan::mixed_fleet<T> fl(d, T(2), y0, o);
+    std::vector<arr> levels;
+    for (const auto& l : s.levels) levels.push_back(l.cast<T>());
+    long missed = 0;
+    for (int k = 0; k < s.steps; ++k) fl.step(T(dt), levels[static_cast<std::size_t>(k / hold)]);
+    const arr lo = fl.lower(), hi = fl.upper();
+    // The truth for the forcing and start values as rounded to T (what the fleet was given).
+    for (int i = 0; i < s.n; ++i) {
+        double y = double(y0(i));
+        for (int k = 0; k < s.steps; k += hold) y = riccati(y, double(levels[std::size_t(k / hold)](i)), double(d(i)), double(T(dt)) * hold);
+        const double margin = 1e-10 * (1.0 + y); // the double truth's own error
+        missed += !(double(lo(i)) <= y + margin && y - margin <= double(hi(i)));
+    }
+    CHECK(missed == 0);
+    CHECK((fl.width() <= T(1e-2)).all());
+}
