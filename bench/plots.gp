@@ -18,7 +18,7 @@ do for [fmtn = 1:2] {
     ext = fmtn == 1 ? ".png" : ".svg"
     eval("set terminal " . term)
 
-    do for [g in "example1 ship sampled"] {
+    do for [g in "example1 ship tanker22 sampled"] {
         set output dir . "/figures/cost_" . g . ext
         set title "Time per solve against accuracy: " . g noenhanced
         set xlabel "eps: sectan certified half-width / CVODE actual max error (sectan: also achieved error)"
@@ -36,7 +36,7 @@ do for [fmtn = 1:2] {
     set xlabel "segments"
     set ylabel "CPU time per solve (us)"
     cmd = "plot "
-    do for [s in "example1_sectan example1_sectan_lambda ship_sectan sampled_sectan scaling_segments_sectan_edges"] {
+    do for [s in "example1_sectan example1_sectan_lambda ship_sectan tanker22_sectan sampled_sectan scaling_segments_sectan_edges"] {
         if (have("segments_" . s)) { cmd = cmd . "'" . data("segments_" . s) . "' u 1:2 w lp lw 2 t '" . s . "' noenhanced, " }
     }
     cmd = cmd . "x * 1.0 w l dt 3 lc rgb 'gray' t 'slope 1 (1 us per segment)', "
