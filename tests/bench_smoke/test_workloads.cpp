@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace sb = sectan_bench;
 
@@ -19,6 +20,17 @@ double ship_residual(double u0, double thrust, double s) {
     const double du = (sb::ship_run::exact_piece(u0, thrust, s + h) - sb::ship_run::exact_piece(u0, thrust, s - h)) / (2 * h);
     const double u = sb::ship_run::exact_piece(u0, thrust, s);
     return (sb::ship_run::mass * du + sb::ship_run::drag * u * u - thrust) / (sb::ship_run::drag * 64.0);
+}
+/// Outputs where a width_tol 1e-6 bracket of the run misses the reference by more than margin.
+template <class W>
+int outside_bracket(const W& w, const std::vector<double>& ts, const std::vector<double>& ref, double margin) {
+    sectan::options so;
+    so.width_tol = 1e-6;
+    const auto sol = sectan::solve(w.resistance(), w.forcing(), 0.0, w.y0(), w.t_end(), so);
+    int outside = 0;
+    for (std::size_t i = 0; i < ts.size(); ++i)
+        if (!(sol.lower(ts[i]) <= ref[i] + margin && ref[i] - margin <= sol.upper(ts[i]))) ++outside;
+    return outside;
 }
 } // namespace
 
@@ -60,13 +72,7 @@ TEST_CASE("the ship run's reference agrees with a tight CVODE solve and lies in 
         double worst = 0;
         for (std::size_t i = 0; i < ts.size(); ++i) worst = std::max(worst, std::abs(y[i] - ex[i]));
         CHECK(worst < 1e-8);
-        sectan::options so;
-        so.width_tol = 1e-6;
-        const auto sol = sectan::solve(w.resistance(), w.forcing(), 0.0, w.y0(), w.t_end(), so);
-        int outside = 0;
-        for (std::size_t i = 0; i < ts.size(); ++i)
-            if (!(sol.lower(ts[i]) <= ex[i] + 1e-13 && ex[i] - 1e-13 <= sol.upper(ts[i]))) ++outside;
-        CHECK(outside == 0);
+        CHECK(outside_bracket(w, ts, ex, 1e-13) == 0);
     }
 }
 
@@ -111,12 +117,6 @@ TEST_CASE("the tanker hour's CVODE reference (bench/tanker.cpp) reproduces the R
     CHECK(worst < 1e-9);
     const sb::tanker_run w; // l = 2.2
     const auto y = sectan::cvode::solve(w.resistance(), w.forcing(), 0.0, w.y0(), ts, o);
-    sectan::options so;
-    so.width_tol = 1e-6;
-    const auto sol = sectan::solve(w.resistance(), w.forcing(), 0.0, w.y0(), w.t_end(), so);
-    int outside = 0;
-    for (std::size_t i = 0; i < ts.size(); ++i)
-        if (!(sol.lower(ts[i]) <= y[i] + 1e-10 && y[i] - 1e-10 <= sol.upper(ts[i]))) ++outside;
-    CHECK(outside == 0);
+    CHECK(outside_bracket(w, ts, y, 1e-10) == 0);
     CHECK(*std::max_element(y.begin(), y.end()) > 5.0); // the orders reach ~6.5 m/s at l = 2.2
 }
