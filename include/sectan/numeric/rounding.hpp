@@ -81,7 +81,7 @@ template <class T>
 /// and c (z -+ A) make two roundings each, the allowance's own update a handful.
 template <class T>
 inline const T hull_map = T(4) * unit_roundoff<T>;
-/// [hull-map] |d c^(l-1) - 1| beyond its computed value: pow within a few ulps, one product.
+/// [hull-scale] |d c^(l-1) - 1| beyond its computed value: pow within a few ulps, one product.
 template <class T>
 inline const T hull_scale = T(16) * unit_roundoff<T>;
 
