@@ -6,7 +6,7 @@
 #   0 error.hpp
 #   1 numeric/                     interval type, kernels, rounding pads, root finders
 #   2 models                       concepts, options, resistance, forcing, sampled_forcing,
-#                                  lines, segment
+#                                  lines, segment, state
 #   3 engine/                      partition, cell, tracker, crossing search, width, make_engine
 #   4 front ends                   solution, solve, stepper, fleet (+ fleet/detail), sectan.hpp
 #   5 backends                     cvode.hpp (+ cvode/detail)
@@ -21,7 +21,7 @@ function(_sectan_layer_of header out)
         set(_l 0)
     elseif(header MATCHES "^sectan/numeric/")
         set(_l 1)
-    elseif(header MATCHES "^sectan/(concepts|options|resistance|forcing|sampled_forcing|lines|segment)\\.hpp$")
+    elseif(header MATCHES "^sectan/(concepts|options|resistance|forcing|sampled_forcing|lines|segment|state)\\.hpp$")
         set(_l 2)
     elseif(header MATCHES "^sectan/engine/")
         set(_l 3)

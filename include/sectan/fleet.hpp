@@ -35,6 +35,7 @@
 #include <sectan/fleet/detail/pass.hpp>
 #include <sectan/fleet/detail/table.hpp>
 #include <sectan/options.hpp>
+#include <sectan/state.hpp>
 #include <sectan/stepper.hpp>
 
 #include <Eigen/Core>
@@ -46,6 +47,7 @@
 #include <limits>
 #include <memory>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace sectan {
@@ -94,20 +96,47 @@ public:
         for (auto* s : {&lo_state_, &hi_state_}) s->assign(static_cast<std::size_t>(n), detail::line_state{});
         for (Eigen::Index i = 0; i < n; ++i)
             lo_state_[static_cast<std::size_t>(i)].cell = hi_state_[static_cast<std::size_t>(i)].cell = engine_.locate(y0(i));
-        per_cell_ = layout == fleet_layout::per_cell || (layout == fleet_layout::automatic && n > per_ship_limit);
-        // Every ship starts on the scalar path; the first step fills the factors for its dt.
-        if (per_cell_)
-            slot_.assign(static_cast<std::size_t>(n), 0);
-        else
-            cache_.assign(static_cast<std::size_t>((n + block - 1) / block), cache_block{});
-        flag_.assign(static_cast<std::size_t>(block), T(0));
-        flagged_.assign(static_cast<std::size_t>(n), 0);
-        listed_values_.assign(static_cast<std::size_t>(2 * n), T(0));
-        // Slot 0 for every ship, so all are on the scalar list until the first step refreshes them.
-        listed_.resize(static_cast<std::size_t>(n));
-        list_at_.resize(static_cast<std::size_t>(n));
-        for (Eigen::Index i = 0; i < n; ++i) listed_[static_cast<std::size_t>(i)] = list_at_[static_cast<std::size_t>(i)] = static_cast<int>(i);
-        reserve_table();
+        allocate(layout == fleet_layout::per_cell || (layout == fleet_layout::automatic && n > per_ship_limit));
+    }
+
+    /// The fleet whose state() was s, rebuilt with the resistance and options it had: steps on
+    /// bit for bit as that one would. Throws invalid_argument when s does not fit them.
+    fleet(R r, const options& o, const fleet_state<T>& s) : r_(std::move(r)), t_(s.t) {
+        const std::size_t n = s.lower.size();
+        if (n == 0 || s.upper.size() != n || n > std::size_t(std::numeric_limits<int>::max() - block))
+            throw invalid_argument(detail::message("fleet state: ", n, " lower and ", s.upper.size(), " upper bounds"));
+        detail::require_finite_arg(s.t, "fleet state: t");
+        engine_ = detail::make_engine<T>(r_, o, T(3600));
+        engine_.rebuild(s.partition);
+        lo_.resize(static_cast<Eigen::Index>(n));
+        hi_.resize(static_cast<Eigen::Index>(n));
+        for (auto* v : {&lo_state_, &hi_state_}) v->resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            for (const bound b : {bound::lower, bound::upper}) {
+                const bound_state<T>& bs = (b == bound::lower ? s.lower : s.upper)[i];
+                const auto name = detail::message("fleet state: ", b == bound::lower ? "lower" : "upper", "(", i, ")");
+                if (!(bs.t == s.t)) throw invalid_argument(detail::message(name, ": t = ", bs.t, ", the fleet's t = ", s.t));
+                const auto st = engine_.import_bound(b, bs, name.c_str()).save();
+                (b == bound::lower ? lo_state_ : hi_state_)[i] = st;
+                (b == bound::lower ? lo_ : hi_)(static_cast<Eigen::Index>(i)) = st.y;
+            }
+            if (!(lo_(static_cast<Eigen::Index>(i)) <= hi_(static_cast<Eigen::Index>(i))))
+                throw invalid_argument(detail::message("fleet state: ship ", i, ": lower ", lo_(static_cast<Eigen::Index>(i)), " > upper ",
+                                                       hi_(static_cast<Eigen::Index>(i))));
+        }
+        allocate(s.per_cell);
+    }
+
+    /// The state as plain values (sectan::fleet_state): fleet(resistance, options, state())
+    /// continues bit for bit.
+    [[nodiscard]] fleet_state<T> state() const {
+        fleet_state<T> s{engine_.extent(), t_, {}, {}, per_cell_};
+        for (auto [from, to] : {std::pair{&lo_state_, &s.lower}, std::pair{&hi_state_, &s.upper}}) {
+            const array& y = from == &lo_state_ ? lo_ : hi_;
+            to->reserve(from->size());
+            for (std::size_t i = 0; i < from->size(); ++i) to->push_back(engine_type::export_bound({(*from)[i], t_, y(static_cast<Eigen::Index>(i))}));
+        }
+        return s;
     }
 
     /// Advances every ship by dt with its forcing held constant over the step. A forcing that is
@@ -229,6 +258,26 @@ private:
         }
     }
 
+    /// The layout's arrays for size() ships, each on the scalar path until the first step fills
+    /// the factors for its dt.
+    void allocate(bool per_cell) {
+        const Eigen::Index n = size();
+        per_cell_ = per_cell;
+        // Every ship starts on the scalar path; the first step fills the factors for its dt.
+        if (per_cell_)
+            slot_.assign(static_cast<std::size_t>(n), 0);
+        else
+            cache_.assign(static_cast<std::size_t>((n + block - 1) / block), cache_block{});
+        flag_.assign(static_cast<std::size_t>(block), T(0));
+        flagged_.assign(static_cast<std::size_t>(n), 0);
+        listed_values_.assign(static_cast<std::size_t>(2 * n), T(0));
+        // Slot 0 for every ship, so all are on the scalar list until the first step refreshes them.
+        listed_.resize(static_cast<std::size_t>(n));
+        list_at_.resize(static_cast<std::size_t>(n));
+        for (Eigen::Index i = 0; i < n; ++i) listed_[static_cast<std::size_t>(i)] = list_at_[static_cast<std::size_t>(i)] = static_cast<int>(i);
+        reserve_table();
+    }
+
     void reserve_table() { table_.reserve(engine_.cells().size()); }
     /// The factors of every cell of the partition for dt_ (table_ keeps its capacity).
     void rebuild_table() {
@@ -333,6 +382,8 @@ template <class R, class Derived>
 fleet(R, const Eigen::ArrayBase<Derived>&, const options&) -> fleet<typename Derived::Scalar, R>;
 template <class R, class Derived>
 fleet(R, const Eigen::ArrayBase<Derived>&, const options&, typename Derived::Scalar, fleet_layout) -> fleet<typename Derived::Scalar, R>;
+template <class R, class T>
+fleet(R, const options&, const fleet_state<T>&) -> fleet<T, R>;
 
 } // namespace sectan
 

@@ -48,6 +48,29 @@ public:
         t_end_ = t1;
     }
 
+    /// One panel: on [t, the next panel's t) the cubic c in (t - start), with its error band.
+    struct panel {
+        T t;                // panel start
+        std::array<T, 4> c; // cubic in (t - start)
+        T band;
+    };
+    /// A resampled forcing from its panels (what panel_data() and t_end() return, e.g. saved with
+    /// a solution): the same forcing again. Throws invalid_argument for panels out of time order
+    /// or values that are not finite.
+    sampled(std::vector<panel> panels, T t_end) : panels_(std::move(panels)), t_end_(t_end) {
+        if (panels_.empty()) throw invalid_argument("sampled forcing: no panels");
+        for (std::size_t i = 0; i < panels_.size(); ++i) {
+            const panel& p = panels_[i];
+            bool finite = detail::is_finite(p.t) && detail::is_finite(p.band) && p.band >= T(0);
+            for (T c : p.c) finite = finite && detail::is_finite(c);
+            if (!finite || !((i + 1 < panels_.size() ? panels_[i + 1].t : t_end_) > p.t))
+                throw invalid_argument(detail::message("sampled forcing: panel ", i, " (t = ", p.t, ", band = ", p.band,
+                                                       ") is not finite or not before the next panel / t_end = ", t_end_));
+        }
+    }
+    [[nodiscard]] const std::vector<panel>& panel_data() const noexcept { return panels_; }
+    [[nodiscard]] T t_end() const noexcept { return t_end_; }
+
     [[nodiscard]] T operator()(T t) const noexcept {
         const panel& p = at(t);
         return horner(p.c, t - p.t);
@@ -112,11 +135,6 @@ public:
     void validate() const {}
 
 private:
-    struct panel {
-        T t;                // panel start
-        std::array<T, 4> c; // cubic in (t - start)
-        T band;
-    };
 
     static T horner(const std::array<T, 4>& c, T x) noexcept { return ((c[3] * x + c[2]) * x + c[1]) * x + c[0]; }
 

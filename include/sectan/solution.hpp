@@ -31,6 +31,17 @@ struct interval {
 template <class T, class F>
 class solution;
 
+/// Everything a solution holds, as plain values: solution::parts() and solution::from_parts().
+template <class T, class F>
+struct solution_parts {
+    F forcing; ///< as the engine used it (solution::forcing())
+    T t0, t_end;
+    std::vector<segment<T>> lower, upper;
+    std::vector<switch_event<T>> switches;
+    std::vector<interval<T>> intervals;
+    T max_width;
+};
+
 namespace detail {
 /// Fills a solution piece by piece (what sectan::solve does) and hands it over, indexed, once:
 /// a solution is never seen half-built and cannot be changed afterwards.
@@ -91,6 +102,41 @@ public:
     [[nodiscard]] T max_width() const noexcept { return max_width_; }
     /// The forcing as the engine used it (a resampled callable is a forcing::sampled).
     [[nodiscard]] const F& forcing() const noexcept { return forcing_; }
+
+    /// The solution as plain values (to save it: a file, a pickle, another process).
+    [[nodiscard]] solution_parts<T, F> parts() const { return {forcing_, t0_, t_end_, lower_, upper_, events_, intervals_, max_width_}; }
+    /// The solution whose parts() p are: evaluates to the same bits. A solution is only as good as
+    /// its parts: this checks their structure (each bound's segments finite and joined end to start
+    /// from t0 to t_end, the width finite), not the bracket, so give it what parts() returned.
+    [[nodiscard]] static solution from_parts(solution_parts<T, F> p) {
+        if (!(detail::is_finite(p.t0) && detail::is_finite(p.t_end) && p.t_end > p.t0))
+            throw invalid_argument(detail::message("solution parts: [t0, t_end] = [", p.t0, ", ", p.t_end, "] is not a finite span"));
+        if (!(detail::is_finite(p.max_width) && p.max_width >= T(0)))
+            throw invalid_argument(detail::message("solution parts: max_width = ", p.max_width, " is not finite and >= 0"));
+        for (const bound b : {bound::lower, bound::upper}) {
+            const auto& segs = b == bound::lower ? p.lower : p.upper;
+            const char* name = b == bound::lower ? "lower" : "upper";
+            if (segs.empty()) throw invalid_argument(detail::message("solution parts: no ", name, " segments"));
+            for (std::size_t i = 0; i < segs.size(); ++i) {
+                const segment<T>& s = segs[i];
+                const T start = i == 0 ? p.t0 : segs[i - 1].t_end;
+                bool ok = s.t_start == start && s.t_end >= s.t_start && (i + 1 < segs.size() || s.t_end == p.t_end);
+                for (T v : {s.y_start, s.y_end, s.slope, s.intercept, s.rounding}) ok = ok && detail::is_finite(v);
+                if (!ok)
+                    throw invalid_argument(detail::message("solution parts: ", name, " segment ", i, " on [", s.t_start, ", ", s.t_end,
+                                                           "] is not finite or does not join the one before (t0 = ", p.t0,
+                                                           ", t_end = ", p.t_end, ")"));
+            }
+        }
+        solution s(std::move(p.forcing), p.t0, p.t_end);
+        s.lower_ = std::move(p.lower);
+        s.upper_ = std::move(p.upper);
+        s.events_ = std::move(p.switches);
+        s.intervals_ = std::move(p.intervals);
+        s.max_width_ = p.max_width;
+        s.index();
+        return s;
+    }
 
     /// How far outside [t0, t_end] a time is still taken as the nearer end: 4 ulps of the larger
     /// of |t0|, |t_end| (and of 1).

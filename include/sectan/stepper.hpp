@@ -20,6 +20,7 @@
 #include <sectan/engine/engine.hpp>
 #include <sectan/forcing.hpp>
 #include <sectan/options.hpp>
+#include <sectan/state.hpp>
 
 #include <memory>
 
@@ -47,6 +48,20 @@ public:
         engine_.require_start(y0, "y0");
         detail::require_finite_arg(t0, "t0");
         seat(t0, y0, y0, engine_.locate(y0));
+    }
+
+    /// The stepper whose state() was s, rebuilt with the resistance and options it had: steps on
+    /// exactly as that one would (in another process too). Throws invalid_argument when s does not
+    /// fit them (the partition they grow differs, a cell is missing, a value is not finite).
+    stepper(R r, const options& o, const stepper_state<T>& s) : r_(std::move(r)), options_(o) {
+        engine_type e = detail::make_engine<T>(r_, options_, T(3600));
+        e.rebuild(s.partition);
+        engine_ = std::move(e);
+        lo_ = engine_.import_bound(bound::lower, s.lower, "stepper state: lower");
+        hi_ = engine_.import_bound(bound::upper, s.upper, "stepper state: upper");
+        if (!(s.lower.t == s.upper.t) || !(s.lower.y <= s.upper.y))
+            throw invalid_argument(detail::message("stepper state: the bounds (t = ", s.lower.t, ", y = ", s.lower.y, ") and (t = ", s.upper.t,
+                                                   ", y = ", s.upper.y, ") are not one bracket"));
     }
 
     /// Advances by dt with the forcing F held constant over [t, t + dt].
@@ -122,6 +137,12 @@ public:
         hi_cache_ = {};
     }
 
+    /// The state as plain values (sectan::stepper_state): stepper(resistance(), options, state())
+    /// continues bit for bit.
+    [[nodiscard]] stepper_state<T> state() const {
+        return {engine_.extent(), engine_type::export_bound(lo_.save()), engine_type::export_bound(hi_.save())};
+    }
+
 private:
     /// The engine for r_ (a new partition), the bounds at (t0, [y_lo, y_hi]).
     void init(T t0, T y_lo, T y_hi) {
@@ -155,5 +176,7 @@ template <class R, class T>
 stepper(R, T, const options&) -> stepper<T, R>;
 template <class R, class T>
 stepper(R, T) -> stepper<T, R>;
+template <class R, class T>
+stepper(R, const options&, const stepper_state<T>&) -> stepper<T, R>;
 
 } // namespace sectan

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <type_traits>
 #include <vector>
 
 using Catch::Matchers::WithinAbs;
@@ -361,4 +362,49 @@ TEST_CASE("times within a few ulps outside [t0, t_end] are taken as that end; fa
     Eigen::ArrayXd bad(2);
     bad << 1.0, far;
     CHECK_THROWS_AS(sol.lower(bad), sectan::invalid_argument);
+}
+
+TEST_CASE("solution parts: from_parts(parts()) evaluates to the same bits, a resampled callable too", "[core]") {
+    const sectan::power_law<double> r{1.0, 2.0};
+    const auto check = [](const auto& sol) {
+        using S = std::decay_t<decltype(sol)>;
+        const S back = S::from_parts(sol.parts());
+        CHECK(back.max_width() == sol.max_width());
+        CHECK(back.switches().size() == sol.switches().size());
+        CHECK(back.intervals().size() == sol.intervals().size());
+        const Eigen::ArrayXd ts = Eigen::ArrayXd::LinSpaced(997, sol.t0(), sol.t_end());
+        for (Eigen::Index i = 0; i < ts.size(); ++i) {
+            REQUIRE(back.lower(ts(i)) == sol.lower(ts(i)));
+            REQUIRE(back.upper(ts(i)) == sol.upper(ts(i)));
+        }
+        CHECK((back.lower(ts) == sol.lower(ts)).all());
+        CHECK((back.upper(ts) == sol.upper(ts)).all());
+    };
+    check(sectan::solve(r, sectan::forcing::polynomial<double>{{1.0, 0.0, 1.0}}, 0.0, 4.0, 4.0, tol(1e-3)));
+    check(sectan::solve(r, sectan::forcing::piecewise_constant<double>{{0.0, 1.0, 2.5}, {3.0, 0.2, 2.0}}, 0.0, 1.0, 4.0, tol(1e-4)));
+    // A callable is resampled: the solution keeps the panels, not the callable.
+    const auto sampled = sectan::solve(r, [](double t) { return 1.0 + std::sin(3.0 * t); }, 0.0, 0.5, 4.0, tol(1e-3));
+    check(sampled);
+    const auto& f = sampled.forcing();
+    const sectan::forcing::sampled<double> again(f.panel_data(), f.t_end());
+    for (double t : {0.0, 0.3, 1.7, 3.999, 4.0}) CHECK(again(t) == f(t));
+}
+
+TEST_CASE("solution parts: broken parts get a clear error", "[core]") {
+    const auto sol = sectan::solve(sectan::power_law<double>{1.0, 2.0}, sectan::forcing::constant<double>{2.0}, 0.0, 0.5, 4.0, tol(1e-3));
+    using S = std::decay_t<decltype(sol)>;
+    auto p = sol.parts();
+    REQUIRE(p.lower.size() > 1);
+    p.lower[1].t_start += 1e-3;
+    CHECK_THROWS_WITH(S::from_parts(p), SECTAN_CATCH_CONTAINS("lower segment 1"));
+    p = sol.parts();
+    p.upper.back().t_end = 3.0;
+    CHECK_THROWS_WITH(S::from_parts(p), SECTAN_CATCH_CONTAINS("upper segment"));
+    p = sol.parts();
+    p.upper.clear();
+    CHECK_THROWS_WITH(S::from_parts(p), SECTAN_CATCH_CONTAINS("no upper segments"));
+    p = sol.parts();
+    p.max_width = std::numeric_limits<double>::quiet_NaN();
+    CHECK_THROWS_WITH(S::from_parts(p), SECTAN_CATCH_CONTAINS("max_width = nan"));
+    CHECK_THROWS_WITH(sectan::forcing::sampled<double>({}, 1.0), SECTAN_CATCH_CONTAINS("no panels"));
 }

@@ -345,3 +345,95 @@ TEST_CASE("fleet: the automatic layout is per ship up to per_ship_limit ships, p
     CHECK(fleet_t(r, Eigen::ArrayXd::Constant(fleet_t::per_ship_limit + 1, 3.0), o).layout() == sectan::fleet_layout::per_cell);
     CHECK(fleet_t(r, Eigen::ArrayXd::Constant(5, 3.0), o, 0.0, sectan::fleet_layout::per_cell).layout() == sectan::fleet_layout::per_cell);
 }
+
+TEST_CASE("fleet state(): a fleet rebuilt from its values continues bit for bit", "[stepper]") {
+    // Edge holds (explicit edges, thrust in the sliding window), floor holds (R = u^2.2 at rest
+    // without thrust) and free ships; the state is taken mid-run, while many of them hold.
+    const auto layout = GENERATE(sectan::fleet_layout::per_ship, sectan::fleet_layout::per_cell);
+    const bool edges = GENERATE(false, true);
+    CAPTURE(edges, layout == sectan::fleet_layout::per_cell);
+    const int n = 2 * sectan::fleet<double, sectan::power_law<double>>::block + 11;
+    const sectan::power_law<double> r{0.05, edges ? 2.0 : 2.2};
+    sectan::options o;
+    if (edges)
+        for (double e = 0.0; e <= 12.0; e += 0.25) o.edges.push_back(e);
+    else
+        o.width_tol = 1e-3;
+    Eigen::ArrayXd y0(n);
+    std::vector<double> force(static_cast<std::size_t>(n));
+    sectan::detail::partition<double, sectan::power_law<double>> part(r, edges ? o.edges : std::vector<double>{0.0, 1.0}, 3600.0);
+    (void)part.start(1.0, 0.0);
+    for (int i = 0; i < n; ++i) {
+        const auto u = static_cast<std::size_t>(i);
+        y0(i) = 0.3 + 0.02 * i;
+        force[u] = r.value(y0(i)) * (0.5 + 0.01 * (i % 90)); // free
+        if (i % 3 != 0) continue;
+        if (!edges) { // at rest without thrust: holds on the floor
+            y0(i) = 0.0;
+            force[u] = 0.0;
+            continue;
+        }
+        // The lower bound reaches the edge above and slides on it (as in the test above).
+        const int k = part.locate(1.1 + 0.25 * (i % 30));
+        const auto& below = part.at(k);
+        const auto& above = part.at(part.up(k));
+        const double level = below.level_up();
+        force[u] = 0.5 * (below.line(sectan::bound::lower, level) + above.line(sectan::bound::lower, level));
+        y0(i) = below.lo + 0.3 * (below.hi - below.lo);
+    }
+    sectan::fleet<double, sectan::power_law<double>> fl(r, y0, o, 0.0, layout);
+    Eigen::ArrayXd f(n);
+    auto run = [&](auto& fleet, int from, int steps) {
+        std::vector<double> out;
+        for (int k = from; k < from + steps; ++k) {
+            for (int i = 0; i < n; ++i) f(i) = k < 1500 + 3 * i ? force[static_cast<std::size_t>(i)] : force[static_cast<std::size_t>(i)] * 1.3 + 1e-3;
+            fleet.step(k < 1200 ? 0.1 : 0.05, f);
+            out.insert(out.end(), fleet.lower().begin(), fleet.lower().end());
+            out.insert(out.end(), fleet.upper().begin(), fleet.upper().end());
+        }
+        return out;
+    };
+    (void)run(fl, 0, 1000);
+    const auto s = fl.state();
+    long holds = 0;
+    for (const auto& b : s.lower) holds += b.holding ? 1 : 0;
+    CHECK(holds >= n / 5); // with edges: 62 of the 89 ships in the sliding window hold
+    CHECK(s.per_cell == (layout == sectan::fleet_layout::per_cell));
+    const auto straight = run(fl, 1000, 2500);
+    sectan::fleet<double, sectan::power_law<double>> back(r, o, s);
+    CHECK(back.time() == s.t);
+    CHECK(back.layout() == layout);
+    CHECK(back.intervals() == s.partition.count);
+    CHECK(run(back, 1000, 2500) == straight);
+    // Ship i of the state as a stepper state: the same again.
+    const int i = 3;
+    auto st = sectan::stepper(r, o, sectan::stepper_state<double>{s.partition, s.lower[i], s.upper[i]});
+    st.step(0.1, force[i]);
+    sectan::fleet<double, sectan::power_law<double>> again(r, o, s);
+    f = Eigen::Map<const Eigen::ArrayXd>(force.data(), n);
+    again.step(0.1, f);
+    CHECK(st.lower() == again.lower()(i));
+    CHECK(st.upper() == again.upper()(i));
+}
+
+TEST_CASE("fleet state(): a state that does not fit is refused", "[stepper]") {
+    const sectan::power_law<double> r{d_per_m, 2.0};
+    sectan::options o;
+    o.width_tol = 1e-3;
+    sectan::fleet<double, sectan::power_law<double>> fl(r, Eigen::ArrayXd::LinSpaced(10, 1.0, 5.0), o);
+    fl.step(0.1, Eigen::ArrayXd::Constant(10, f_full));
+    auto s = fl.state();
+    s.upper.pop_back();
+    CHECK_THROWS_WITH((sectan::fleet<double, sectan::power_law<double>>(r, o, s)), SECTAN_CATCH_CONTAINS("10 lower and 9 upper"));
+    s = fl.state();
+    s.lower[4].t = 0.0;
+    CHECK_THROWS_WITH((sectan::fleet<double, sectan::power_law<double>>(r, o, s)), SECTAN_CATCH_CONTAINS("fleet state: lower(4): t = 0"));
+    s = fl.state();
+    std::swap(s.lower[2].y, s.upper[2].y);
+    s.lower[2].y += 1e-9;
+    CHECK_THROWS_WITH((sectan::fleet<double, sectan::power_law<double>>(r, o, s)), SECTAN_CATCH_CONTAINS("ship 2"));
+    s = fl.state();
+    sectan::options other = o;
+    other.width_tol = 1e-2;
+    CHECK_THROWS_WITH((sectan::fleet<double, sectan::power_law<double>>(r, other, s)), SECTAN_CATCH_CONTAINS("partition state"));
+}

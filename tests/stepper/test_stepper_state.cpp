@@ -192,3 +192,51 @@ TEST_CASE("step under a forcing model: linear over the step, lagged engine thrus
     CHECK_THAT(lag.lower(), Catch::Matchers::WithinAbs(ref.lower(3600.0), 1e-12));
     CHECK_THAT(lag.upper(), Catch::Matchers::WithinAbs(ref.upper(3600.0), 1e-12));
 }
+
+TEST_CASE("state(): a stepper rebuilt from its values continues bit for bit", "[stepper]") {
+    // Coasting down then accelerating: cells created below and above the seat.
+    const sectan::power_law<double> r{d_per_m, 2.0};
+    auto st = sectan::stepper(r, 4.0, tol(1e-3));
+    for (int k = 0; k < 3000; ++k) st.step(0.5, 0.0);
+    const auto s = st.state();
+    CHECK(s.partition.first < 0);
+    CHECK(s.partition.count == st.intervals());
+    CHECK(s.partition.seat == 4.0);
+    const auto straight = run(st, 0, 20000);
+
+    auto back = sectan::stepper(r, tol(1e-3), s);
+    CHECK(back.intervals() == s.partition.count);
+    CHECK(back.time() == s.lower.t);
+    CHECK(run(back, 0, 20000) == straight);
+    CHECK(back.state().partition.count == st.state().partition.count);
+
+    // After set_resistance the partition is seated anew, at the lower bound.
+    auto rough = sectan::stepper(r, 2.0, tol(1e-3));
+    (void)run(rough, 0, 500);
+    rough.set_resistance(sectan::power_law{2.0 * d_per_m, 2.2});
+    (void)run(rough, 500, 500);
+    const auto rs = rough.state();
+    auto rough_back = sectan::stepper(rough.resistance(), tol(1e-3), rs);
+    CHECK(run(rough_back, 1000, 3000) == run(rough, 1000, 3000));
+}
+
+TEST_CASE("state(): a state that does not fit the resistance or options is refused", "[stepper]") {
+    const sectan::power_law<double> r{d_per_m, 2.0};
+    auto st = sectan::stepper(r, 4.0, tol(1e-3));
+    (void)run(st, 0, 2000);
+    const auto s = st.state();
+    CHECK_THROWS_WITH(sectan::stepper(r, tol(1e-4), s), SECTAN_CATCH_CONTAINS("the resistance and options the state was taken with"));
+    CHECK_THROWS_WITH(sectan::stepper(sectan::power_law{d_per_m, 2.5}, tol(1e-3), s), SECTAN_CATCH_CONTAINS("partition state"));
+    auto bad = s;
+    bad.upper.cell = s.partition.first + static_cast<int>(s.partition.count);
+    CHECK_THROWS_WITH(sectan::stepper(r, tol(1e-3), bad), SECTAN_CATCH_CONTAINS("stepper state: upper: cell"));
+    bad = s;
+    bad.lower.y = std::numeric_limits<double>::quiet_NaN();
+    CHECK_THROWS_WITH(sectan::stepper(r, tol(1e-3), bad), SECTAN_CATCH_CONTAINS("stepper state: lower.y"));
+    bad = s;
+    bad.upper.t += 1.0;
+    CHECK_THROWS_WITH(sectan::stepper(r, tol(1e-3), bad), SECTAN_CATCH_CONTAINS("not one bracket"));
+    bad = s;
+    bad.partition.first = 1;
+    CHECK_THROWS_WITH(sectan::stepper(r, tol(1e-3), bad), SECTAN_CATCH_CONTAINS("seat's cell 0"));
+}

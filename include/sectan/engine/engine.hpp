@@ -12,6 +12,7 @@
 #include <sectan/engine/partition.hpp>
 #include <sectan/engine/tracker.hpp>
 #include <sectan/options.hpp>
+#include <sectan/state.hpp>
 
 #include <memory>
 #include <vector>
@@ -60,6 +61,38 @@ public:
     [[nodiscard]] tracker_type bound_at(bound b, T t0, T y0, int k) const {
         tracker_type tr(*part_, b, t0, y0, k);
         tr.max_events = max_segments_;
+        return tr;
+    }
+
+    /// The partition as values, and the bound a tracker state describes (stepper and fleet state).
+    [[nodiscard]] partition_extent<T> extent() const {
+        const partition_type& p = *part_;
+        return {p.seat(), p.seat_direction(), p.first_index(), p.size(), p.cells().front().lo, p.cells().back().hi};
+    }
+    [[nodiscard]] static bound_state<T> export_bound(const typename tracker_type::state& s) noexcept {
+        return {s.t, s.y, s.cell, s.hold_lo, s.hold_hi, s.holding, s.domain_hold};
+    }
+    /// Seats this (unstarted) engine's partition as e says and grows it to e's cells; they must
+    /// span e's [lo, hi], else the resistance or the options differ from the state's.
+    void rebuild(const partition_extent<T>& e) {
+        require_in_domain(e.seat, part_->domain_min(), "partition state: seat");
+        part_->regrow(e.seat, e.direction, e.first, e.count);
+        const T lo = part_->cells().front().lo, hi = part_->cells().back().hi;
+        if (!(lo == e.lo && hi == e.hi))
+            throw invalid_argument(message("partition state: the cells rebuilt from this resistance and these options span [", lo, ", ",
+                                           hi, "], the state's [", e.lo, ", ", e.hi,
+                                           "]: restore with the resistance and options the state was taken with"));
+    }
+    /// A tracker at bound state s, on the partition rebuild() made (its cells checked).
+    [[nodiscard]] tracker_type import_bound(bound b, const bound_state<T>& s, const char* name) const {
+        require_finite_arg(s.t, message(name, ".t"));
+        require_in_domain(s.y, part_->domain_min(), message(name, ".y"));
+        const int first = part_->first_index(), last = first + static_cast<int>(part_->size()) - 1;
+        for (const int k : {s.cell, s.hold_lo, s.hold_hi})
+            if (k < first || k > last)
+                throw invalid_argument(message(name, ": cell ", k, " is not in the partition's cells ", first, " .. ", last));
+        tracker_type tr = bound_at(b, s.t, s.y, s.cell);
+        tr.load({{s.cell, s.hold_lo, s.hold_hi, s.holding, s.domain_hold}, s.t, s.y});
         return tr;
     }
 

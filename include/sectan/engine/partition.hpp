@@ -35,6 +35,8 @@ public:
     /// (direction = sign of y' there; 0 picks the cell above).
     [[nodiscard]] int start(T y0, T direction) {
         if (!cells_.empty()) throw std::logic_error("partition::start called twice");
+        seat_ = y0;
+        seat_direction_ = direction;
         // Padding floor: 1e-3 of the problem's size in y, and 100 strip targets, so a bound that
         // crosses a cell near 0 fast (steep R, l < 1) still resolves within the padding.
         scale_ = std::max({abs_of(y0) * T(1e-3), pad_scale,
@@ -102,6 +104,22 @@ public:
         return k;
     }
     [[nodiscard]] bool started() const noexcept { return !cells_.empty(); }
+    /// What start() was given: with the resistance and the options they determine every cell.
+    [[nodiscard]] T seat() const noexcept { return seat_; }
+    [[nodiscard]] T seat_direction() const noexcept { return seat_direction_; }
+    /// start(y0, direction), then the cells first .. first + count - 1 (a saved partition again).
+    void regrow(T y0, T direction, int first, std::size_t count) {
+        (void)start(y0, direction);
+        if (first > 0 || count > max_cells || static_cast<long long>(count) + first <= 0)
+            throw invalid_argument(message("partition state: cells ", first, " .. ", static_cast<long long>(count) + first - 1,
+                                           " do not include the seat's cell 0 (or exceed max_intervals = ", max_cells, ")"));
+        while (first_ > first) {
+            if (!has_below(first_))
+                throw invalid_argument(message("partition state: cell ", first_ - 1, " would lie below the domain's end y = ", domain_min_));
+            (void)down(first_);
+        }
+        while (cells_.size() < count) (void)up(first_ + static_cast<int>(cells_.size()) - 1);
+    }
     std::size_t max_cells = 1'000'000;
     /// Extra floor for the padding scale (solve sets 100 x width_tol, kept through refinements).
     T pad_scale = T(0);
@@ -249,6 +267,7 @@ private:
     T scale_ = T(0); // padding floor, see start()
     std::deque<cell<T>> cells_;
     int first_ = 0;
+    T seat_ = T(0), seat_direction_ = T(0);
 };
 
 } // namespace sectan::detail
