@@ -198,6 +198,7 @@ public:
     [[nodiscard]] array mid() const { return (lo_ + hi_) / T(2); }
     [[nodiscard]] array width() const { return hi_ - lo_; }
     [[nodiscard]] Eigen::Index size() const noexcept { return lo_.size(); }
+    [[nodiscard]] const R& resistance() const noexcept { return r_; }
     /// Creates the sub-intervals covering [y_lo, y_hi] now, so that steps inside never allocate.
     void prebuild(T y_lo, T y_hi) {
         engine_.cells().cover(y_lo, y_hi);

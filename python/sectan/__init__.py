@@ -28,7 +28,9 @@ from ._core import (
     SignedPowerLaw,
     Solution,
     SolverError,
+    StepStatus,
     Stepper,
+    StepperCheckpoint,
     TakagiSugeno,
     solve,
 )
@@ -51,5 +53,5 @@ def has_diagnosis() -> bool:
 __all__ = [
     "BlowUpError", "CurvatureError", "DomainError", "Error", "Fleet", "FleetLayout", "ForcingError",
     "InputError", "InvalidArgument", "Options", "PowerLaw", "PowerSum", "SignedPowerLaw", "Solution",
-    "SolverError", "Stepper", "TakagiSugeno", "forcing", "has_diagnosis", "solve",
+    "SolverError", "StepStatus", "Stepper", "StepperCheckpoint", "TakagiSugeno", "forcing", "has_diagnosis", "solve",
 ]

@@ -18,10 +18,13 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <sstream>
 #include <string>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -76,6 +79,7 @@ struct solution_api {
     virtual std::size_t segments(sectan::bound b) const = 0;
     virtual std::size_t switches() const = 0;
     virtual std::vector<sectan::local_model<double>> local_models() const = 0;
+    virtual nb::tuple state() const = 0; // for pickling: solution_state below
 };
 template <class F>
 struct solution_of final : solution_api {
@@ -91,6 +95,7 @@ struct solution_of final : solution_api {
     std::size_t segments(sectan::bound b) const override { return sol.segments(b).size(); }
     std::size_t switches() const override { return sol.switches().size(); }
     std::vector<sectan::local_model<double>> local_models() const override { return sectan::local_models(sol); }
+    nb::tuple state() const override;
     sectan::solution<double, F> sol;
 };
 struct py_solution {
@@ -165,17 +170,25 @@ using front_of = std::variant<Front<double, power_law>, Front<double, signed_pow
 
 struct py_stepper {
     front_of<sectan::stepper> s;
+    sectan::options options; // what it was built with (its state rebuilds with them)
 };
 py_stepper make_stepper(nb::handle r, double y0, const sectan::options& o, double t0) {
     return with_resistance(r, [&](const auto& res) {
         using R = std::decay_t<decltype(res)>;
-        return py_stepper{sectan::stepper<double, R>(res, y0, o, t0)};
+        return py_stepper{sectan::stepper<double, R>(res, y0, o, t0), o};
     });
 }
+/// Stepper.checkpoint(): the C++ checkpoint (it shares the partition; in-process only).
+template <class R>
+using checkpoint_of = typename sectan::stepper<double, R>::checkpoint_type;
+struct py_checkpoint {
+    std::variant<checkpoint_of<power_law>, checkpoint_of<signed_power_law>, checkpoint_of<power_sum>> c;
+};
 
 struct py_fleet {
     front_of<sectan::fleet> f;
     Eigen::ArrayXd force; // the forcing of a step, copied from numpy (keeps its capacity)
+    sectan::options options;
 };
 Eigen::ArrayXd to_eigen(const in_array& a) {
     return Eigen::Map<const Eigen::ArrayXd>(a.data(), static_cast<Eigen::Index>(a.size()));
@@ -184,6 +197,190 @@ out_array from_eigen(const Eigen::ArrayXd& a) {
     auto* out = new double[static_cast<std::size_t>(a.size())];
     Eigen::Map<Eigen::ArrayXd>(out, a.size()) = a;
     return owned(out, {static_cast<std::size_t>(a.size())});
+}
+
+// ---- pickling the stateful objects: their exact state (sectan::solution_parts, stepper_state,
+// fleet_state) as numbers, the long parts as float64 numpy arrays (integers and enums stored as
+// doubles, exact); nothing is solved again, so a Solution of a Python callable pickles too (its
+// resampled panels are kept, not the callable).
+
+/// A (rows, cols) float64 array filled row by row.
+template <class Row>
+out_array table_of(std::size_t rows, std::size_t cols, Row row) {
+    auto* out = new double[rows * cols];
+    out_array a = owned(out, {rows, cols});
+    for (std::size_t i = 0; i < rows; ++i) row(i, out + i * cols);
+    return a;
+}
+/// The rows of a pickled (n, cols) array (ValueError naming the field otherwise).
+struct table_rows {
+    in_array a;
+    std::size_t n, cols;
+    const double* operator[](std::size_t i) const { return a.data() + i * cols; }
+};
+table_rows rows_of(nb::handle h, std::size_t cols, const char* name) {
+    in_array a;
+    if (!nb::try_cast(h, a) || a.ndim() != 2 || a.shape(1) != cols)
+        throw nb::value_error(sectan::message("pickled state: ", name, " must be a float64 array of shape (n, ", cols, ")").c_str());
+    return {a, a.shape(0), cols};
+}
+/// An integer in [lo, hi] stored as a double (an enum: [0, its last value]).
+int int_of(double v, const char* name, double lo = -2147483648.0, double hi = 2147483647.0) {
+    if (!(v >= lo && v <= hi) || v != std::floor(v))
+        throw nb::value_error(sectan::message("pickled state: ", name, " = ", v, " is not an integer in [", lo, ", ", hi, "]").c_str());
+    return static_cast<int>(v);
+}
+
+constexpr std::size_t segment_cols = 11, event_cols = 7, interval_cols = 6, panel_cols = 6, bound_cols = 7;
+out_array pack(const std::vector<sectan::segment<double>>& v) {
+    return table_of(v.size(), segment_cols, [&](std::size_t i, double* r) {
+        const auto& g = v[i];
+        const double x[segment_cols] = {g.t_start, g.t_end, g.y_start, g.y_end, g.slope, g.intercept, g.lo, g.hi, g.rounding,
+                                        double(int(g.kind)), double(g.cell)};
+        std::copy(x, x + segment_cols, r);
+    });
+}
+std::vector<sectan::segment<double>> segments_of(nb::handle h, const char* name) {
+    const table_rows t = rows_of(h, segment_cols, name);
+    std::vector<sectan::segment<double>> v(t.n);
+    for (std::size_t i = 0; i < t.n; ++i) {
+        const double* r = t[i];
+        v[i] = {r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8], sectan::motion(int_of(r[9], "segment kind", 0, 1)),
+                int_of(r[10], "segment cell")};
+    }
+    return v;
+}
+out_array pack(const std::vector<sectan::switch_event<double>>& v) {
+    return table_of(v.size(), event_cols, [&](std::size_t i, double* r) {
+        const auto& e = v[i];
+        const double x[event_cols] = {e.t, double(int(e.which)), double(int(e.kind)), e.y, e.edge, double(e.from_cell), double(e.to_cell)};
+        std::copy(x, x + event_cols, r);
+    });
+}
+std::vector<sectan::switch_event<double>> events_of(nb::handle h) {
+    const table_rows t = rows_of(h, event_cols, "switches");
+    std::vector<sectan::switch_event<double>> v(t.n);
+    for (std::size_t i = 0; i < t.n; ++i) {
+        const double* r = t[i];
+        v[i] = {r[0], sectan::bound(int_of(r[1], "switch bound", 0, 1)), sectan::event_kind(int_of(r[2], "switch kind", 0, 3)), r[3], r[4],
+                int_of(r[5], "switch cell"), int_of(r[6], "switch cell")};
+    }
+    return v;
+}
+out_array pack(const std::vector<sectan::interval<double>>& v) {
+    return table_of(v.size(), interval_cols, [&](std::size_t i, double* r) {
+        const auto& c = v[i];
+        const double x[interval_cols] = {c.lo, c.hi, c.slope, c.intercept_above, c.intercept_below, double(int(c.kind))};
+        std::copy(x, x + interval_cols, r);
+    });
+}
+std::vector<sectan::interval<double>> intervals_of(nb::handle h) {
+    const table_rows t = rows_of(h, interval_cols, "intervals");
+    std::vector<sectan::interval<double>> v(t.n);
+    for (std::size_t i = 0; i < t.n; ++i) {
+        const double* r = t[i];
+        v[i] = {r[0], r[1], r[2], r[3], r[4], sectan::curvature(int_of(r[5], "interval curvature", 0, 3))};
+    }
+    return v;
+}
+
+// The forcing of a solution by name: the bound Python models pickle themselves; a resampled
+// callable (forcing::sampled) is kept as its panels.
+template <class F> constexpr const char* forcing_tag = nullptr;
+template <> constexpr const char* forcing_tag<fc::constant<double>> = "Constant";
+template <> constexpr const char* forcing_tag<fc::polynomial<double>> = "Polynomial";
+template <> constexpr const char* forcing_tag<fc::piecewise_constant<double>> = "PiecewiseConstant";
+template <> constexpr const char* forcing_tag<fc::piecewise_linear<double>> = "PiecewiseLinear";
+template <> constexpr const char* forcing_tag<fc::sinusoid<double>> = "Sinusoid";
+template <> constexpr const char* forcing_tag<fc::sampled<double>> = "sampled";
+
+template <class F>
+nb::tuple solution_of<F>::state() const {
+    const auto& f = sol.forcing();
+    nb::object forcing;
+    if constexpr (std::is_same_v<F, fc::sampled<double>>) {
+        const auto& ps = f.panel_data();
+        forcing = nb::make_tuple(table_of(ps.size(), panel_cols, [&](std::size_t i, double* r) {
+            const auto& p = ps[i];
+            const double x[panel_cols] = {p.t, p.c[0], p.c[1], p.c[2], p.c[3], p.band};
+            std::copy(x, x + panel_cols, r);
+        }), f.t_end());
+    } else {
+        forcing = nb::cast(f, nb::rv_policy::copy);
+    }
+    return nb::make_tuple(forcing_tag<F>, forcing, sol.t0(), sol.t_end(), pack(sol.segments(sectan::bound::lower)),
+                          pack(sol.segments(sectan::bound::upper)), pack(sol.switches()), pack(sol.intervals()), sol.max_width());
+}
+
+/// Solution.__setstate__: sectan::solution::from_parts on the pickled parts (checked there).
+void set_solution_state(py_solution* s, const nb::tuple& st) {
+    if (st.size() != 9) throw nb::value_error("pickled state: a Solution's state is a tuple of 9 items");
+    const std::string tag = nb::cast<std::string>(st[0]);
+    auto build = [&](auto forcing) {
+        using F = decltype(forcing);
+        sectan::solution_parts<double, F> p{std::move(forcing), nb::cast<double>(st[2]), nb::cast<double>(st[3]),
+                                            segments_of(st[4], "lower segments"), segments_of(st[5], "upper segments"),
+                                            events_of(st[6]), intervals_of(st[7]), nb::cast<double>(st[8])};
+        new (s) py_solution{std::make_shared<const solution_of<F>>(sectan::solution<double, F>::from_parts(std::move(p)))};
+    };
+    if (tag == "Constant") return build(nb::cast<fc::constant<double>>(st[1]));
+    if (tag == "Polynomial") return build(nb::cast<fc::polynomial<double>>(st[1]));
+    if (tag == "PiecewiseConstant") return build(nb::cast<fc::piecewise_constant<double>>(st[1]));
+    if (tag == "PiecewiseLinear") return build(nb::cast<fc::piecewise_linear<double>>(st[1]));
+    if (tag == "Sinusoid") return build(nb::cast<fc::sinusoid<double>>(st[1]));
+    if (tag != "sampled") throw nb::value_error(("pickled state: unknown forcing '" + tag + "'").c_str());
+    const nb::tuple ft = nb::cast<nb::tuple>(st[1]);
+    if (ft.size() != 2) throw nb::value_error("pickled state: a resampled forcing is (panels, t_end)");
+    const table_rows t = rows_of(ft[0], panel_cols, "forcing panels");
+    std::vector<fc::sampled<double>::panel> ps(t.n);
+    for (std::size_t i = 0; i < t.n; ++i) ps[i] = {t[i][0], {t[i][1], t[i][2], t[i][3], t[i][4]}, t[i][5]};
+    build(fc::sampled<double>(std::move(ps), nb::cast<double>(ft[1])));
+}
+
+// Steppers and fleets: (seat, direction, first, count, lo, hi) and per bound (t, y, cell,
+// hold_lo, hold_hi, holding, domain_hold).
+using extent_tuple = std::tuple<double, double, int, std::size_t, double, double>;
+using bound_tuple = std::tuple<double, double, int, int, int, bool, bool>;
+extent_tuple to_tuple(const sectan::partition_extent<double>& e) { return {e.seat, e.direction, e.first, e.count, e.lo, e.hi}; }
+sectan::partition_extent<double> extent_of(const extent_tuple& e) {
+    return {std::get<0>(e), std::get<1>(e), std::get<2>(e), std::get<3>(e), std::get<4>(e), std::get<5>(e)};
+}
+bound_tuple to_tuple(const sectan::bound_state<double>& b) { return {b.t, b.y, b.cell, b.hold_lo, b.hold_hi, b.holding, b.domain_hold}; }
+sectan::bound_state<double> bound_of(const bound_tuple& b) {
+    return {std::get<0>(b), std::get<1>(b), std::get<2>(b), std::get<3>(b), std::get<4>(b), std::get<5>(b), std::get<6>(b)};
+}
+out_array pack(const std::vector<sectan::bound_state<double>>& v) {
+    return table_of(v.size(), bound_cols, [&](std::size_t i, double* r) {
+        const auto& b = v[i];
+        const double x[bound_cols] = {b.t, b.y, double(b.cell), double(b.hold_lo), double(b.hold_hi), double(b.holding), double(b.domain_hold)};
+        std::copy(x, x + bound_cols, r);
+    });
+}
+std::vector<sectan::bound_state<double>> bounds_of(nb::handle h, const char* name) {
+    const table_rows t = rows_of(h, bound_cols, name);
+    std::vector<sectan::bound_state<double>> v(t.n);
+    for (std::size_t i = 0; i < t.n; ++i) {
+        const double* r = t[i];
+        v[i] = {r[0], r[1], int_of(r[2], "cell"), int_of(r[3], "hold_lo"), int_of(r[4], "hold_hi"), int_of(r[5], "holding", 0, 1) == 1,
+                int_of(r[6], "domain_hold", 0, 1) == 1};
+    }
+    return v;
+}
+
+/// The resistance a stepper or fleet of this variant alternative holds, or a TypeError naming both.
+template <class R>
+const R& same_resistance(nb::handle r, const char* what) {
+    if (!nb::isinstance<R>(r))
+        throw nb::type_error(sectan::message(what, ": this object was built with a ", nb::type_name(nb::type<R>()).c_str(), ", not a ",
+                                             nb::type_name(r.type()).c_str(), " (build a new one for another kind of resistance)")
+                                 .c_str());
+    return nb::cast<const R&>(r);
+}
+
+/// __reduce__ for every pickle protocol (nanobind's default reduction needs protocol 2): the
+/// object is cls.__new__(cls), then __setstate__(__getstate__()). copy.deepcopy takes it too.
+nb::object reduce(nb::handle self) {
+    return nb::make_tuple(nb::module_::import_("copyreg").attr("__newobj__"), nb::make_tuple(self.type()), self.attr("__getstate__")());
 }
 
 // ---- pickling helpers -------------------------------------------------------------------------------
@@ -224,6 +421,7 @@ void bind_power(nb::module_& m, const char* name, const char* doc) {
         .def("derivative", &Power::derivative, "y"_a)
         .def("__getstate__", [](const Power& r) { return std::make_pair(r.d, r.l); })
         .def("__setstate__", [](Power& r, std::pair<double, double> s) { new (&r) Power{s.first, s.second}; })
+        .def("__reduce__", &reduce)
         .def("__repr__", [name = std::string(name)](const Power& r) { return name + "(" + repr_number(r.d) + ", " + repr_number(r.l) + ")"; });
 }
 /// A forcing given by a table (times, values): PiecewiseConstant, PiecewiseLinear.
@@ -237,7 +435,8 @@ void bind_table(nb::module_& fm, const char* name, const char* doc) {
         .def_rw("values", &Table::values)
         .def("__call__", [](const Table& p, double t) { return p(t); }, "t"_a)
         .def("__getstate__", [](const Table& p) { return columns{p.times, p.values}; })
-        .def("__setstate__", [](Table& p, const columns& s) { new (&p) Table{std::get<0>(s), std::get<1>(s)}; });
+        .def("__setstate__", [](Table& p, const columns& s) { new (&p) Table{std::get<0>(s), std::get<1>(s)}; })
+        .def("__reduce__", &reduce);
 }
 
 } // namespace
@@ -283,6 +482,7 @@ NB_MODULE(_core, m) {
             new (&o) sectan::options{std::get<0>(s), std::get<1>(s), std::get<2>(s), std::get<3>(s),
                                      std::get<4>(s), std::get<5>(s), std::get<6>(s), std::get<7>(s)};
         })
+        .def("__reduce__", &reduce)
         .def("__repr__", [](const sectan::options& o) {
             std::string s = "Options(";
             if (o.width_tol) s += "width_tol=" + repr_number(*o.width_tol);
@@ -311,6 +511,7 @@ NB_MODULE(_core, m) {
         .def("derivative", &power_sum::derivative, "y"_a)
         .def("__getstate__", [from_terms](const power_sum& r) { return std::make_tuple(from_terms(r)); })
         .def("__setstate__", [to_terms](power_sum& r, const std::tuple<terms_list>& s) { new (&r) power_sum(to_terms(std::get<0>(s))); })
+        .def("__reduce__", &reduce)
         .def("__repr__", [from_terms](const power_sum& r) {
             std::string s = "PowerSum([";
             for (auto [c, p] : from_terms(r)) s += (s.back() == '[' ? "(" : ", (") + repr_number(c) + ", " + repr_number(p) + ")";
@@ -330,6 +531,7 @@ NB_MODULE(_core, m) {
         .def("__call__", [](const constant& c, double t) { return c(t); }, "t"_a)
         .def("__getstate__", [](const constant& c) { return std::make_tuple(c.value); })
         .def("__setstate__", [](constant& c, std::tuple<double> s) { new (&c) constant{std::get<0>(s)}; })
+        .def("__reduce__", &reduce)
         .def("__repr__", [](const constant& c) { return "Constant(" + repr_number(c.value) + ")"; });
     nb::class_<polynomial>(fm, "Polynomial", "F(t) = sum_k coeffs[k] * (t - t_ref)**k")
         .def("__init__", [](polynomial* p, std::vector<double> c, double t_ref) { new (p) polynomial{std::move(c), t_ref}; }, "coeffs"_a,
@@ -339,6 +541,7 @@ NB_MODULE(_core, m) {
         .def("__call__", [](const polynomial& p, double t) { return p(t); }, "t"_a)
         .def("__getstate__", [](const polynomial& p) { return std::make_tuple(p.coeffs, p.t_ref); })
         .def("__setstate__", [](polynomial& p, std::tuple<std::vector<double>, double> s) { new (&p) polynomial{std::get<0>(s), std::get<1>(s)}; })
+        .def("__reduce__", &reduce)
         .def("__repr__", [](const polynomial& p) { return "Polynomial(" + std::to_string(p.coeffs.size()) + " coefficients)"; });
     bind_table<pw_constant>(fm, "PiecewiseConstant",
                             "Engine orders: values[i] on [times[i], times[i+1]); values[0] before times[0], the last after");
@@ -353,7 +556,8 @@ NB_MODULE(_core, m) {
         .def("__getstate__", [](const sinusoid& s) { return std::make_tuple(s.amplitude, s.omega, s.phase); })
         .def("__setstate__", [](sinusoid& s, std::tuple<double, double, double> st) {
             new (&s) sinusoid{std::get<0>(st), std::get<1>(st), std::get<2>(st)};
-        });
+        })
+        .def("__reduce__", &reduce);
 
     // ---- solve and solution
     nb::class_<py_solution>(m, "Solution",
@@ -399,7 +603,12 @@ NB_MODULE(_core, m) {
             return out;
         }, "the partition's bands in increasing y: lo, hi, a, b (secant), B (tangent), above, below, width, curvature")
         .def("takagi_sugeno", [](const py_solution& s) { return sectan::takagi_sugeno<double>(s.s->local_models()); },
-             "the bands as a Takagi-Sugeno fuzzy model (sectan.TakagiSugeno)");
+             "the bands as a Takagi-Sugeno fuzzy model (sectan.TakagiSugeno)")
+        .def("__getstate__", [](const py_solution& s) { return s.s->state(); },
+             "(forcing name, forcing, t0, t_end, lower, upper, switches, intervals, max_width): the segments as they are, "
+             "nothing solved again (a callable forcing is kept as its resampled panels)")
+        .def("__setstate__", &set_solution_state, "state"_a)
+        .def("__reduce__", &reduce);
 
     using ts_model = sectan::takagi_sugeno<double>;
     nb::class_<ts_model>(m, "TakagiSugeno",
@@ -431,6 +640,12 @@ NB_MODULE(_core, m) {
           "a number, or a callable float(float) (resampled into cubic pieces with an error band; called with the GIL).");
 
     // ---- stepper
+    nb::enum_<sectan::step_status>(m, "StepStatus", "What Stepper.try_step returns instead of raising")
+        .value("ok", sectan::step_status::ok)
+        .value("invalid_argument", sectan::step_status::invalid_argument, "bad dt or force (InvalidArgument)")
+        .value("domain_error", sectan::step_status::domain_error, "the speed would leave the resistance's domain (DomainError)")
+        .value("blow_up", sectan::step_status::blow_up, "finite-time blow-up (BlowUpError)")
+        .value("failed", sectan::step_status::failed, "any other failure (e.g. max_segments reached: SolverError)");
     nb::enum_<sectan::fleet_layout>(m, "FleetLayout")
         .value("automatic", sectan::fleet_layout::automatic)
         .value("per_ship", sectan::fleet_layout::per_ship)
@@ -474,8 +689,54 @@ NB_MODULE(_core, m) {
         .def_prop_ro("intervals", [](const py_stepper& s) { return std::visit([](const auto& st) { return st.intervals(); }, s.s); })
         .def("prebuild", [](py_stepper& s, double lo, double hi) { std::visit([&](auto& st) { st.prebuild(lo, hi); }, s.s); }, "y_lo"_a,
              "y_hi"_a, "creates the sub-intervals covering [y_lo, y_hi] now")
-        .def("copy", [](const py_stepper& s) { return py_stepper{s.s}; }, "an independent copy (sharing the append-only partition)")
-        .def("__copy__", [](const py_stepper& s) { return py_stepper{s.s}; });
+        .def("try_step", [](py_stepper& s, double dt, double force) {
+            return std::visit([&](auto& st) { return st.try_step(dt, force); }, s.s);
+        }, "dt"_a, "force"_a, "as step(dt, force), but bad input or a failure is returned as a StepStatus instead of raised "
+                              "(the state is then that before the step, as after a raised error)")
+        .def_prop_ro("resistance", [](const py_stepper& s) {
+            return std::visit([](const auto& st) { return nb::cast(st.resistance(), nb::rv_policy::copy); }, s.s);
+        }, "a copy of the resistance the bounds follow")
+        .def_prop_ro("options", [](const py_stepper& s) { return s.options; }, "a copy of the options it was built with")
+        .def("set_resistance", [](py_stepper& s, nb::handle r) {
+            std::visit([&](auto& st) {
+                using R = std::decay_t<decltype(st.resistance())>;
+                st.set_resistance(same_resistance<R>(r, "Stepper.set_resistance"));
+            }, s.s);
+        }, "resistance"_a, "changes the resistance (of the same kind; a sea-state change): both bounds keep their values, which still "
+                           "bracket the true state, and go on with lines of the new resistance (a new partition, seated at lower)")
+        .def("checkpoint", [](const py_stepper& s) {
+            return std::visit([](const auto& st) { return py_checkpoint{st.checkpoint()}; }, s.s);
+        }, "the full state, cheaply (it shares the partition): restore(cp) and stepping on gives exactly what stepping on from "
+           "here gives. In this process only; pickle the Stepper to keep a state elsewhere")
+        .def("restore", [](py_stepper& s, const py_checkpoint& cp) {
+            std::visit([&](auto& st) {
+                using C = typename std::decay_t<decltype(st)>::checkpoint_type;
+                const C* c = std::get_if<C>(&cp.c);
+                if (c == nullptr) throw nb::type_error("Stepper.restore: the checkpoint is of a Stepper with another kind of resistance");
+                st.restore(*c);
+            }, s.s);
+        }, "checkpoint"_a, "goes back to a checkpoint (of this Stepper or another with the same kind of resistance), "
+                           "its resistance included")
+        .def("copy", [](const py_stepper& s) { return py_stepper{s.s, s.options}; }, "an independent copy (sharing the append-only partition)")
+        .def("__copy__", [](const py_stepper& s) { return py_stepper{s.s, s.options}; })
+        .def("__getstate__", [](const py_stepper& s) {
+            return std::visit([&](const auto& st) {
+                const sectan::stepper_state<double> x = st.state();
+                return nb::make_tuple(nb::cast(st.resistance(), nb::rv_policy::copy), s.options, to_tuple(x.partition),
+                                      to_tuple(x.lower), to_tuple(x.upper));
+            }, s.s);
+        }, "(resistance, options, partition, lower, upper): sectan::stepper_state, exact; the partition is rebuilt from "
+           "where it was seated and how far it had grown")
+        .def("__setstate__", [](py_stepper* s, const std::tuple<nb::object, sectan::options, extent_tuple, bound_tuple, bound_tuple>& st) {
+            const auto& [r, o, e, lo, hi] = st;
+            const sectan::stepper_state<double> x{extent_of(e), bound_of(lo), bound_of(hi)};
+            new (s) py_stepper{with_resistance(r, [&](const auto& res) {
+                using R = std::decay_t<decltype(res)>;
+                return front_of<sectan::stepper>(sectan::stepper<double, R>(res, o, x));
+            }), o};
+        }, "state"_a)
+        .def("__reduce__", &reduce);
+    nb::class_<py_checkpoint>(m, "StepperCheckpoint", "What Stepper.checkpoint() returns, for Stepper.restore() (in this process only)");
 
     // ---- fleet
     nb::class_<py_fleet>(m, "Fleet", "N ships of one hull stepped at once (numpy arrays); ship i's bounds equal a Stepper's bit for bit")
@@ -486,7 +747,7 @@ NB_MODULE(_core, m) {
                  new (f) py_fleet{with_resistance(r, [&](const auto& res) {
                      using R = std::decay_t<decltype(res)>;
                      return front_of<sectan::fleet>(std::in_place_type<sectan::fleet<double, R>>, res, y, o, t0, layout);
-                 }), Eigen::ArrayXd()};
+                 }), Eigen::ArrayXd(), o};
              },
              "resistance"_a, "y0"_a, "options"_a = sectan::options{}, "t0"_a = 0.0, "layout"_a = sectan::fleet_layout::automatic)
         .def("step", [](py_fleet& f, double dt, const in_array& force) {
@@ -521,5 +782,33 @@ NB_MODULE(_core, m) {
         .def("__len__", [](const py_fleet& f) { return std::visit([](const auto& fl) { return static_cast<std::size_t>(fl.size()); }, f.f); })
         .def_prop_ro("intervals", [](const py_fleet& f) { return std::visit([](const auto& fl) { return fl.intervals(); }, f.f); })
         .def_prop_ro("layout", [](const py_fleet& f) { return std::visit([](const auto& fl) { return fl.layout(); }, f.f); })
-        .def("prebuild", [](py_fleet& f, double lo, double hi) { std::visit([&](auto& fl) { fl.prebuild(lo, hi); }, f.f); }, "y_lo"_a, "y_hi"_a);
+        .def("prebuild", [](py_fleet& f, double lo, double hi) { std::visit([&](auto& fl) { fl.prebuild(lo, hi); }, f.f); }, "y_lo"_a, "y_hi"_a,
+             "creates the sub-intervals covering [y_lo, y_hi] now")
+        .def_prop_ro("slow_last_step", [](const py_fleet& f) { return std::visit([](const auto& fl) { return std::size_t(fl.slow_last_step()); }, f.f); },
+                     "how many ship-bounds took the full crossing logic in the last step")
+        .def_prop_ro("scalar_last_step", [](const py_fleet& f) { return std::visit([](const auto& fl) { return std::size_t(fl.scalar_last_step()); }, f.f); },
+                     "how many ships the last step redid on the scalar path")
+        .def_prop_ro("resistance", [](const py_fleet& f) {
+            return std::visit([](const auto& fl) { return nb::cast(fl.resistance(), nb::rv_policy::copy); }, f.f);
+        }, "a copy of the resistance")
+        .def_prop_ro("options", [](const py_fleet& f) { return f.options; }, "a copy of the options it was built with")
+        .def("__getstate__", [](const py_fleet& f) {
+            return std::visit([&](const auto& fl) {
+                const sectan::fleet_state<double> x = fl.state();
+                return nb::make_tuple(nb::cast(fl.resistance(), nb::rv_policy::copy), f.options, to_tuple(x.partition), x.t, x.per_cell,
+                                      pack(x.lower), pack(x.upper));
+            }, f.f);
+        }, "(resistance, options, partition, t, per_cell, lower, upper): sectan::fleet_state, exact; lower and upper are "
+           "(ships, 7) arrays of t, y, cell, hold_lo, hold_hi, holding, domain_hold")
+        .def("__setstate__", [](py_fleet* f, const nb::tuple& st) {
+            if (st.size() != 7) throw nb::value_error("pickled state: a Fleet's state is a tuple of 7 items");
+            const sectan::options o = nb::cast<sectan::options>(st[1]);
+            const sectan::fleet_state<double> x{extent_of(nb::cast<extent_tuple>(st[2])), nb::cast<double>(st[3]),
+                                                bounds_of(st[5], "fleet lower"), bounds_of(st[6], "fleet upper"), nb::cast<bool>(st[4])};
+            new (f) py_fleet{with_resistance(st[0], [&](const auto& res) {
+                using R = std::decay_t<decltype(res)>;
+                return front_of<sectan::fleet>(std::in_place_type<sectan::fleet<double, R>>, res, o, x);
+            }), Eigen::ArrayXd(), o};
+        }, "state"_a)
+        .def("__reduce__", &reduce);
 }

@@ -1,5 +1,6 @@
 """The core API from Python: values against the C++ library (bit for bit), array and scalar
-paths, stepper and fleet, errors, pickling."""
+paths, stepper and fleet, errors, pickling of the values (test_pickle.py: the stateful objects)."""
+import copy
 import math
 import pickle
 import shutil
@@ -165,9 +166,11 @@ def test_errors_map_to_python():
     forcing.Sinusoid(1.0, 2.0, 0.1),
 ])
 def test_values_pickle(obj):
-    back = pickle.loads(pickle.dumps(obj))
-    assert type(back) is type(obj)
-    assert back.__getstate__() == obj.__getstate__()
+    for protocol in range(pickle.HIGHEST_PROTOCOL + 1):
+        back = pickle.loads(pickle.dumps(obj, protocol=protocol))
+        assert type(back) is type(obj)
+        assert back.__getstate__() == obj.__getstate__()
+    assert copy.deepcopy(obj).__getstate__() == obj.__getstate__()
 
 
 def test_pickled_models_solve_the_same():
