@@ -99,6 +99,8 @@ class Options:
 
     def __setstate__(self, arg: tuple[float | None, Sequence[float], float | None, float | None, float, int, int, int], /) -> None: ...
 
+    def __reduce__(self) -> object: ...
+
     def __repr__(self) -> str: ...
 
 class PowerLaw:
@@ -125,6 +127,8 @@ class PowerLaw:
     def __getstate__(self) -> tuple[float, float]: ...
 
     def __setstate__(self, arg: tuple[float, float], /) -> None: ...
+
+    def __reduce__(self) -> object: ...
 
     def __repr__(self) -> str: ...
 
@@ -153,6 +157,8 @@ class SignedPowerLaw:
 
     def __setstate__(self, arg: tuple[float, float], /) -> None: ...
 
+    def __reduce__(self) -> object: ...
+
     def __repr__(self) -> str: ...
 
 class PowerSum:
@@ -172,6 +178,8 @@ class PowerSum:
     def __getstate__(self) -> tuple[list[tuple[float, float]]]: ...
 
     def __setstate__(self, arg: tuple[Sequence[tuple[float, float]]], /) -> None: ...
+
+    def __reduce__(self) -> object: ...
 
     def __repr__(self) -> str: ...
 
@@ -245,6 +253,15 @@ class Solution:
     def takagi_sugeno(self) -> TakagiSugeno:
         """the bands as a Takagi-Sugeno fuzzy model (sectan.TakagiSugeno)"""
 
+    def __getstate__(self) -> tuple:
+        """
+        (forcing name, forcing, t0, t_end, lower, upper, switches, intervals, max_width): the segments as they are, nothing solved again (a callable forcing is kept as its resampled panels)
+        """
+
+    def __setstate__(self, state: tuple) -> None: ...
+
+    def __reduce__(self) -> object: ...
+
 class TakagiSugeno:
     """
     The bands' local models blended by triangular memberships (peaks at the band centres, feet at the neighbouring centres, shoulders at the ends): G(y) = sum_k mu_k(y) (a_k y + (above_k + below_k)/2). While G stays between each band's lines on the speeds visited, the speed of z' = F - G(z) stays in the bracket (containment() checks that condition).
@@ -281,6 +298,23 @@ def solve(resistance: object, forcing: object, t0: float, y0: float, t_end: floa
     """
     Solves y' + R(y) = F(t), y(t0) = y0 on [t0, t_end] as a guaranteed bracket. forcing: a sectan.forcing model, a number, or a callable float(float) (resampled into cubic pieces with an error band; called with the GIL).
     """
+
+class StepStatus(enum.Enum):
+    """What Stepper.try_step returns instead of raising"""
+
+    ok = 0
+
+    invalid_argument = 1
+    """bad dt or force (InvalidArgument)"""
+
+    domain_error = 2
+    """the speed would leave the resistance's domain (DomainError)"""
+
+    blow_up = 3
+    """finite-time blow-up (BlowUpError)"""
+
+    failed = 4
+    """any other failure (e.g. max_segments reached: SolverError)"""
 
 class FleetLayout(enum.Enum):
     automatic = 0
@@ -330,10 +364,52 @@ class Stepper:
     def prebuild(self, y_lo: float, y_hi: float) -> None:
         """creates the sub-intervals covering [y_lo, y_hi] now"""
 
+    def try_step(self, dt: float, force: float) -> StepStatus:
+        """
+        as step(dt, force), but bad input or a failure is returned as a StepStatus instead of raised; invalid_argument leaves the state untouched, after another failure it is unspecified: restore a checkpoint
+        """
+
+    @property
+    def resistance(self) -> object:
+        """a copy of the resistance the bounds follow"""
+
+    @property
+    def options(self) -> Options:
+        """a copy of the options it was built with"""
+
+    def set_resistance(self, resistance: object) -> None:
+        """
+        changes the resistance (of the same kind; a sea-state change): both bounds keep their values, which still bracket the true state, and go on with lines of the new resistance (a new partition, seated at lower)
+        """
+
+    def checkpoint(self) -> StepperCheckpoint:
+        """
+        the full state, cheaply (it shares the partition): restore(cp) and stepping on gives exactly what stepping on from here gives. In this process only; pickle the Stepper to keep a state elsewhere
+        """
+
+    def restore(self, checkpoint: StepperCheckpoint) -> None:
+        """
+        goes back to a checkpoint (of this Stepper or another with the same kind of resistance), its resistance included
+        """
+
     def copy(self) -> Stepper:
         """an independent copy (sharing the append-only partition)"""
 
     def __copy__(self) -> Stepper: ...
+
+    def __getstate__(self) -> tuple:
+        """
+        (resistance, options, partition, lower, upper): sectan::stepper_state, exact; the partition is rebuilt from where it was seated and how far it had grown
+        """
+
+    def __setstate__(self, state: tuple[object, Options, tuple[float, float, int, int, float, float], tuple[float, float, int, int, int, bool, bool], tuple[float, float, int, int, int, bool, bool]]) -> None: ...
+
+    def __reduce__(self) -> object: ...
+
+class StepperCheckpoint:
+    """
+    What Stepper.checkpoint() returns, for Stepper.restore() (in this process only)
+    """
 
 class Fleet:
     """
@@ -373,4 +449,30 @@ class Fleet:
     @property
     def layout(self) -> FleetLayout: ...
 
-    def prebuild(self, y_lo: float, y_hi: float) -> None: ...
+    def prebuild(self, y_lo: float, y_hi: float) -> None:
+        """creates the sub-intervals covering [y_lo, y_hi] now"""
+
+    @property
+    def slow_last_step(self) -> int:
+        """how many ship-bounds took the full crossing logic in the last step"""
+
+    @property
+    def scalar_last_step(self) -> int:
+        """how many ships the last step redid on the scalar path"""
+
+    @property
+    def resistance(self) -> object:
+        """a copy of the resistance"""
+
+    @property
+    def options(self) -> Options:
+        """a copy of the options it was built with"""
+
+    def __getstate__(self) -> tuple:
+        """
+        (resistance, options, partition, t, per_cell, lower, upper): sectan::fleet_state, exact; lower and upper are (ships, 7) arrays of t, y, cell, hold_lo, hold_hi, holding, domain_hold
+        """
+
+    def __setstate__(self, state: tuple) -> None: ...
+
+    def __reduce__(self) -> object: ...

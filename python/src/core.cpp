@@ -691,8 +691,9 @@ NB_MODULE(_core, m) {
              "y_hi"_a, "creates the sub-intervals covering [y_lo, y_hi] now")
         .def("try_step", [](py_stepper& s, double dt, double force) {
             return std::visit([&](auto& st) { return st.try_step(dt, force); }, s.s);
-        }, "dt"_a, "force"_a, "as step(dt, force), but bad input or a failure is returned as a StepStatus instead of raised "
-                              "(the state is then that before the step, as after a raised error)")
+        }, "dt"_a, "force"_a, "as step(dt, force), but bad input or a failure is returned as a StepStatus instead of raised; "
+                              "invalid_argument leaves the state untouched, after another failure it is unspecified: "
+                              "restore a checkpoint")
         .def_prop_ro("resistance", [](const py_stepper& s) {
             return std::visit([](const auto& st) { return nb::cast(st.resistance(), nb::rv_policy::copy); }, s.s);
         }, "a copy of the resistance the bounds follow")
