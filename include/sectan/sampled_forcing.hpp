@@ -135,7 +135,6 @@ public:
     void validate() const {}
 
 private:
-
     static T horner(const std::array<T, 4>& c, T x) noexcept { return ((c[3] * x + c[2]) * x + c[1]) * x + c[0]; }
 
     template <class F>

@@ -13,25 +13,37 @@ from sectan._core import forcing as forcing
 
 
 class CurvatureError(ValueError):
-    pass
+    """
+    A resistance whose curvature on an interval cannot be bracketed: mixed curvature without split points, or no tangent point (sectan::curvature_error)
+    """
 
 class InvalidArgument(ValueError):
-    pass
+    """
+    A parameter has an invalid value; the message names it (sectan::invalid_argument)
+    """
 
 class ForcingError(RuntimeError):
-    pass
+    """
+    The forcing returned a value that is not finite; the message names t (sectan::forcing_error)
+    """
 
 class DomainError(RuntimeError):
-    pass
+    """
+    The solution would leave the resistance's domain (sectan::domain_error)
+    """
 
 class BlowUpError(RuntimeError):
-    pass
+    """
+    The bounds grow without limit: finite-time blow-up (sectan::blow_up_error)
+    """
 
 class SolverError(RuntimeError):
-    pass
+    """A solver failed or a safety limit was reached (sectan::solver_error)"""
 
 class InputError(RuntimeError):
-    pass
+    """
+    Malformed input data; the message names file, line and column (sectan::input_error)
+    """
 
 class Options:
     """
@@ -120,9 +132,11 @@ class PowerLaw:
     @l.setter
     def l(self, arg: float, /) -> None: ...
 
-    def value(self, y: float) -> float: ...
+    def value(self, y: float) -> float:
+        """R(y)"""
 
-    def derivative(self, y: float) -> float: ...
+    def derivative(self, y: float) -> float:
+        """R'(y)"""
 
     def __getstate__(self) -> tuple[float, float]: ...
 
@@ -149,9 +163,11 @@ class SignedPowerLaw:
     @l.setter
     def l(self, arg: float, /) -> None: ...
 
-    def value(self, y: float) -> float: ...
+    def value(self, y: float) -> float:
+        """R(y)"""
 
-    def derivative(self, y: float) -> float: ...
+    def derivative(self, y: float) -> float:
+        """R'(y)"""
 
     def __getstate__(self) -> tuple[float, float]: ...
 
@@ -171,9 +187,11 @@ class PowerSum:
     @property
     def terms(self) -> list[tuple[float, float]]: ...
 
-    def value(self, y: float) -> float: ...
+    def value(self, y: float) -> float:
+        """R(y)"""
 
-    def derivative(self, y: float) -> float: ...
+    def derivative(self, y: float) -> float:
+        """R'(y)"""
 
     def __getstate__(self) -> tuple[list[tuple[float, float]]]: ...
 
@@ -317,6 +335,10 @@ class StepStatus(enum.Enum):
     """any other failure (e.g. max_segments reached: SolverError)"""
 
 class FleetLayout(enum.Enum):
+    """
+    Where a Fleet keeps its step factors: a copy per ship (per_ship) or one table per cell (per_cell, large fleets); automatic picks
+    """
+
     automatic = 0
 
     per_ship = 1
@@ -344,22 +366,28 @@ class Stepper:
         """
 
     @property
-    def time(self) -> float: ...
+    def time(self) -> float:
+        """t"""
 
     @property
-    def lower(self) -> float: ...
+    def lower(self) -> float:
+        """the lower bound at time"""
 
     @property
-    def upper(self) -> float: ...
+    def upper(self) -> float:
+        """the upper bound at time"""
 
     @property
-    def mid(self) -> float: ...
+    def mid(self) -> float:
+        """(lower + upper) / 2"""
 
     @property
-    def width(self) -> float: ...
+    def width(self) -> float:
+        """upper - lower"""
 
     @property
-    def intervals(self) -> int: ...
+    def intervals(self) -> int:
+        """the number of sub-intervals of y created so far"""
 
     def prebuild(self, y_lo: float, y_hi: float) -> None:
         """creates the sub-intervals covering [y_lo, y_hi] now"""
@@ -427,27 +455,34 @@ class Fleet:
         """
 
     @property
-    def time(self) -> float: ...
+    def time(self) -> float:
+        """t (every ship's)"""
 
     @property
-    def lower(self) -> NDArray[numpy.float64]: ...
+    def lower(self) -> NDArray[numpy.float64]:
+        """lower bounds (a copy), one per ship"""
 
     @property
-    def upper(self) -> NDArray[numpy.float64]: ...
+    def upper(self) -> NDArray[numpy.float64]:
+        """upper bounds (a copy), one per ship"""
 
     @property
-    def mid(self) -> NDArray[numpy.float64]: ...
+    def mid(self) -> NDArray[numpy.float64]:
+        """(lower + upper) / 2, one per ship"""
 
     @property
-    def width(self) -> NDArray[numpy.float64]: ...
+    def width(self) -> NDArray[numpy.float64]:
+        """upper - lower, one per ship"""
 
     def __len__(self) -> int: ...
 
     @property
-    def intervals(self) -> int: ...
+    def intervals(self) -> int:
+        """the number of sub-intervals of y created so far"""
 
     @property
-    def layout(self) -> FleetLayout: ...
+    def layout(self) -> FleetLayout:
+        """the layout chosen: FleetLayout.per_ship or per_cell"""
 
     def prebuild(self, y_lo: float, y_hi: float) -> None:
         """creates the sub-intervals covering [y_lo, y_hi] now"""

@@ -417,8 +417,8 @@ void bind_power(nb::module_& m, const char* name, const char* doc) {
         .def(nb::init<double, double>(), "d"_a, "l"_a)
         .def_rw("d", &Power::d)
         .def_rw("l", &Power::l)
-        .def("value", &Power::value, "y"_a)
-        .def("derivative", &Power::derivative, "y"_a)
+        .def("value", &Power::value, "y"_a, "R(y)")
+        .def("derivative", &Power::derivative, "y"_a, "R'(y)")
         .def("__getstate__", [](const Power& r) { return std::make_pair(r.d, r.l); })
         .def("__setstate__", [](Power& r, std::pair<double, double> s) { new (&r) Power{s.first, s.second}; })
         .def("__reduce__", &reduce)
@@ -433,7 +433,7 @@ void bind_table(nb::module_& fm, const char* name, const char* doc) {
              "times"_a, "values"_a)
         .def_rw("times", &Table::times)
         .def_rw("values", &Table::values)
-        .def("__call__", [](const Table& p, double t) { return p(t); }, "t"_a)
+        .def("__call__", [](const Table& p, double t) { return p(t); }, "t"_a, "F(t)")
         .def("__getstate__", [](const Table& p) { return columns{p.times, p.values}; })
         .def("__setstate__", [](Table& p, const columns& s) { new (&p) Table{std::get<0>(s), std::get<1>(s)}; })
         .def("__reduce__", &reduce);
@@ -452,6 +452,14 @@ NB_MODULE(_core, m) {
     static nb::exception<sectan::blow_up_error> blow_up_exc(m, "BlowUpError", PyExc_RuntimeError);
     static nb::exception<sectan::solver_error> solver_exc(m, "SolverError", PyExc_RuntimeError);
     static nb::exception<sectan::input_error> input_exc(m, "InputError", PyExc_RuntimeError);
+    for (auto [exc, doc] : {std::pair{curvature_exc.ptr(), "A resistance whose curvature on an interval cannot be bracketed: mixed curvature without split points, or no tangent point (sectan::curvature_error)"},
+                            std::pair{invalid_exc.ptr(), "A parameter has an invalid value; the message names it (sectan::invalid_argument)"},
+                            std::pair{forcing_exc.ptr(), "The forcing returned a value that is not finite; the message names t (sectan::forcing_error)"},
+                            std::pair{domain_exc.ptr(), "The solution would leave the resistance's domain (sectan::domain_error)"},
+                            std::pair{blow_up_exc.ptr(), "The bounds grow without limit: finite-time blow-up (sectan::blow_up_error)"},
+                            std::pair{solver_exc.ptr(), "A solver failed or a safety limit was reached (sectan::solver_error)"},
+                            std::pair{input_exc.ptr(), "Malformed input data; the message names file, line and column (sectan::input_error)"}})
+        nb::handle(exc).attr("__doc__") = nb::str(doc);
 
     // ---- options
     nb::class_<sectan::options>(m, "Options",
@@ -507,8 +515,8 @@ NB_MODULE(_core, m) {
     nb::class_<power_sum>(m, "PowerSum", "R(y) = sum c_i * y**p_i from [(c_i, p_i), ...]; inflection points become edges")
         .def("__init__", [to_terms](power_sum* r, const terms_list& t) { new (r) power_sum(to_terms(t)); }, "terms"_a)
         .def_prop_ro("terms", from_terms)
-        .def("value", &power_sum::value, "y"_a)
-        .def("derivative", &power_sum::derivative, "y"_a)
+        .def("value", &power_sum::value, "y"_a, "R(y)")
+        .def("derivative", &power_sum::derivative, "y"_a, "R'(y)")
         .def("__getstate__", [from_terms](const power_sum& r) { return std::make_tuple(from_terms(r)); })
         .def("__setstate__", [to_terms](power_sum& r, const std::tuple<terms_list>& s) { new (&r) power_sum(to_terms(std::get<0>(s))); })
         .def("__reduce__", &reduce)
@@ -528,7 +536,7 @@ NB_MODULE(_core, m) {
     nb::class_<constant>(fm, "Constant", "F(t) = value")
         .def("__init__", [](constant* c, double v) { new (c) constant{v}; }, "value"_a)
         .def_rw("value", &constant::value)
-        .def("__call__", [](const constant& c, double t) { return c(t); }, "t"_a)
+        .def("__call__", [](const constant& c, double t) { return c(t); }, "t"_a, "F(t)")
         .def("__getstate__", [](const constant& c) { return std::make_tuple(c.value); })
         .def("__setstate__", [](constant& c, std::tuple<double> s) { new (&c) constant{std::get<0>(s)}; })
         .def("__reduce__", &reduce)
@@ -538,7 +546,7 @@ NB_MODULE(_core, m) {
              "t_ref"_a = 0.0)
         .def_rw("coeffs", &polynomial::coeffs)
         .def_rw("t_ref", &polynomial::t_ref)
-        .def("__call__", [](const polynomial& p, double t) { return p(t); }, "t"_a)
+        .def("__call__", [](const polynomial& p, double t) { return p(t); }, "t"_a, "F(t)")
         .def("__getstate__", [](const polynomial& p) { return std::make_tuple(p.coeffs, p.t_ref); })
         .def("__setstate__", [](polynomial& p, std::tuple<std::vector<double>, double> s) { new (&p) polynomial{std::get<0>(s), std::get<1>(s)}; })
         .def("__reduce__", &reduce)
@@ -552,7 +560,7 @@ NB_MODULE(_core, m) {
         .def_rw("amplitude", &sinusoid::amplitude)
         .def_rw("omega", &sinusoid::omega)
         .def_rw("phase", &sinusoid::phase)
-        .def("__call__", [](const sinusoid& s, double t) { return s(t); }, "t"_a)
+        .def("__call__", [](const sinusoid& s, double t) { return s(t); }, "t"_a, "F(t)")
         .def("__getstate__", [](const sinusoid& s) { return std::make_tuple(s.amplitude, s.omega, s.phase); })
         .def("__setstate__", [](sinusoid& s, std::tuple<double, double, double> st) {
             new (&s) sinusoid{std::get<0>(st), std::get<1>(st), std::get<2>(st)};
@@ -646,7 +654,8 @@ NB_MODULE(_core, m) {
         .value("domain_error", sectan::step_status::domain_error, "the speed would leave the resistance's domain (DomainError)")
         .value("blow_up", sectan::step_status::blow_up, "finite-time blow-up (BlowUpError)")
         .value("failed", sectan::step_status::failed, "any other failure (e.g. max_segments reached: SolverError)");
-    nb::enum_<sectan::fleet_layout>(m, "FleetLayout")
+    nb::enum_<sectan::fleet_layout>(m, "FleetLayout", "Where a Fleet keeps its step factors: a copy per ship (per_ship) or "
+                                                      "one table per cell (per_cell, large fleets); automatic picks")
         .value("automatic", sectan::fleet_layout::automatic)
         .value("per_ship", sectan::fleet_layout::per_ship)
         .value("per_cell", sectan::fleet_layout::per_cell);
@@ -681,12 +690,13 @@ NB_MODULE(_core, m) {
             }
             return result;
         }, "dt"_a, "forces"_a, "steps len(forces) times by dt, forces[i] held over step i: (n, 2) array of lower, upper after each step")
-        .def_prop_ro("time", [](const py_stepper& s) { return std::visit([](const auto& st) { return st.time(); }, s.s); })
-        .def_prop_ro("lower", [](const py_stepper& s) { return std::visit([](const auto& st) { return st.lower(); }, s.s); })
-        .def_prop_ro("upper", [](const py_stepper& s) { return std::visit([](const auto& st) { return st.upper(); }, s.s); })
-        .def_prop_ro("mid", [](const py_stepper& s) { return std::visit([](const auto& st) { return st.mid(); }, s.s); })
-        .def_prop_ro("width", [](const py_stepper& s) { return std::visit([](const auto& st) { return st.width(); }, s.s); })
-        .def_prop_ro("intervals", [](const py_stepper& s) { return std::visit([](const auto& st) { return st.intervals(); }, s.s); })
+        .def_prop_ro("time", [](const py_stepper& s) { return std::visit([](const auto& st) { return st.time(); }, s.s); }, "t")
+        .def_prop_ro("lower", [](const py_stepper& s) { return std::visit([](const auto& st) { return st.lower(); }, s.s); }, "the lower bound at time")
+        .def_prop_ro("upper", [](const py_stepper& s) { return std::visit([](const auto& st) { return st.upper(); }, s.s); }, "the upper bound at time")
+        .def_prop_ro("mid", [](const py_stepper& s) { return std::visit([](const auto& st) { return st.mid(); }, s.s); }, "(lower + upper) / 2")
+        .def_prop_ro("width", [](const py_stepper& s) { return std::visit([](const auto& st) { return st.width(); }, s.s); }, "upper - lower")
+        .def_prop_ro("intervals", [](const py_stepper& s) { return std::visit([](const auto& st) { return st.intervals(); }, s.s); },
+                     "the number of sub-intervals of y created so far")
         .def("prebuild", [](py_stepper& s, double lo, double hi) { std::visit([&](auto& st) { st.prebuild(lo, hi); }, s.s); }, "y_lo"_a,
              "y_hi"_a, "creates the sub-intervals covering [y_lo, y_hi] now")
         .def("try_step", [](py_stepper& s, double dt, double force) {
@@ -775,14 +785,16 @@ NB_MODULE(_core, m) {
             }
             return result;
         }, "dt"_a, "forces"_a, "steps once per row of a (steps, ships) array: (steps, 2, ships) array of lower, upper")
-        .def_prop_ro("time", [](const py_fleet& f) { return std::visit([](const auto& fl) { return fl.time(); }, f.f); })
-        .def_prop_ro("lower", [](const py_fleet& f) { return std::visit([](const auto& fl) { return from_eigen(fl.lower()); }, f.f); }, nb::rv_policy::move)
-        .def_prop_ro("upper", [](const py_fleet& f) { return std::visit([](const auto& fl) { return from_eigen(fl.upper()); }, f.f); }, nb::rv_policy::move)
-        .def_prop_ro("mid", [](const py_fleet& f) { return std::visit([](const auto& fl) { return from_eigen(fl.mid()); }, f.f); }, nb::rv_policy::move)
-        .def_prop_ro("width", [](const py_fleet& f) { return std::visit([](const auto& fl) { return from_eigen(fl.width()); }, f.f); }, nb::rv_policy::move)
+        .def_prop_ro("time", [](const py_fleet& f) { return std::visit([](const auto& fl) { return fl.time(); }, f.f); }, "t (every ship's)")
+        .def_prop_ro("lower", [](const py_fleet& f) { return std::visit([](const auto& fl) { return from_eigen(fl.lower()); }, f.f); }, nb::rv_policy::move, "lower bounds (a copy), one per ship")
+        .def_prop_ro("upper", [](const py_fleet& f) { return std::visit([](const auto& fl) { return from_eigen(fl.upper()); }, f.f); }, nb::rv_policy::move, "upper bounds (a copy), one per ship")
+        .def_prop_ro("mid", [](const py_fleet& f) { return std::visit([](const auto& fl) { return from_eigen(fl.mid()); }, f.f); }, nb::rv_policy::move, "(lower + upper) / 2, one per ship")
+        .def_prop_ro("width", [](const py_fleet& f) { return std::visit([](const auto& fl) { return from_eigen(fl.width()); }, f.f); }, nb::rv_policy::move, "upper - lower, one per ship")
         .def("__len__", [](const py_fleet& f) { return std::visit([](const auto& fl) { return static_cast<std::size_t>(fl.size()); }, f.f); })
-        .def_prop_ro("intervals", [](const py_fleet& f) { return std::visit([](const auto& fl) { return fl.intervals(); }, f.f); })
-        .def_prop_ro("layout", [](const py_fleet& f) { return std::visit([](const auto& fl) { return fl.layout(); }, f.f); })
+        .def_prop_ro("intervals", [](const py_fleet& f) { return std::visit([](const auto& fl) { return fl.intervals(); }, f.f); },
+                     "the number of sub-intervals of y created so far")
+        .def_prop_ro("layout", [](const py_fleet& f) { return std::visit([](const auto& fl) { return fl.layout(); }, f.f); },
+                     "the layout chosen: FleetLayout.per_ship or per_cell")
         .def("prebuild", [](py_fleet& f, double lo, double hi) { std::visit([&](auto& fl) { fl.prebuild(lo, hi); }, f.f); }, "y_lo"_a, "y_hi"_a,
              "creates the sub-intervals covering [y_lo, y_hi] now")
         .def_prop_ro("slow_last_step", [](const py_fleet& f) { return std::visit([](const auto& fl) { return std::size_t(fl.slow_last_step()); }, f.f); },
