@@ -360,6 +360,12 @@ class Stepper:
     def step(self, dt: float, f_start: float, f_end: float) -> None:
         """advances by dt with the forcing linear from f_start to f_end"""
 
+    @overload
+    def step(self, dt: float, forcing: object) -> None:
+        """
+        advances by dt under a sectan.forcing model in absolute time (its breaks inside the step respected)
+        """
+
     def run(self, dt: float, forces: Annotated[NDArray[numpy.float64], dict(order='C', device='cpu', writable=False)]) -> NDArray[numpy.float64]:
         """
         steps len(forces) times by dt, forces[i] held over step i: (n, 2) array of lower, upper after each step
@@ -418,6 +424,11 @@ class Stepper:
     def restore(self, checkpoint: StepperCheckpoint) -> None:
         """
         goes back to a checkpoint (of this Stepper or another with the same kind of resistance), its resistance included
+        """
+
+    def another(self, y0: float, t0: float = 0.0) -> Stepper:
+        """
+        another ship of the same hull at (t0, y0), sharing this one's partition (its cells are built once; the same bits as a Stepper with options.anchor at this one's seat)
         """
 
     def copy(self) -> Stepper:

@@ -672,6 +672,18 @@ NB_MODULE(_core, m) {
         .def("step", [](py_stepper& s, double dt, double f_start, double f_end) {
             std::visit([&](auto& st) { st.step(dt, f_start, f_end); }, s.s);
         }, "dt"_a, "f_start"_a, "f_end"_a, "advances by dt with the forcing linear from f_start to f_end")
+        .def("step", [](py_stepper& s, double dt, nb::handle f) {
+            std::visit([&](auto& st) {
+                if (nb::isinstance<fc::constant<double>>(f)) return st.step(dt, nb::cast<const fc::constant<double>&>(f));
+                if (nb::isinstance<fc::polynomial<double>>(f)) return st.step(dt, nb::cast<const fc::polynomial<double>&>(f));
+                if (nb::isinstance<fc::piecewise_constant<double>>(f)) return st.step(dt, nb::cast<const fc::piecewise_constant<double>&>(f));
+                if (nb::isinstance<fc::piecewise_linear<double>>(f)) return st.step(dt, nb::cast<const fc::piecewise_linear<double>&>(f));
+                if (nb::isinstance<fc::sinusoid<double>>(f)) return st.step(dt, nb::cast<const fc::sinusoid<double>&>(f));
+                double force = 0.0; // an int or a numpy scalar, which the float overload took only with conversion
+                if (!nb::try_cast(f, force)) throw nb::type_error("Stepper.step: forcing must be a number or a sectan.forcing model");
+                st.step(dt, force);
+            }, s.s);
+        }, "dt"_a, "forcing"_a, "advances by dt under a sectan.forcing model in absolute time (its breaks inside the step respected)")
         .def("run", [](py_stepper& s, double dt, const in_array& forces) {
             if (forces.ndim() != 1) throw nb::value_error("run: forces must be a 1-D array");
             const std::size_t n = forces.size();
@@ -728,6 +740,10 @@ NB_MODULE(_core, m) {
             }, s.s);
         }, "checkpoint"_a, "goes back to a checkpoint (of this Stepper or another with the same kind of resistance), "
                            "its resistance included")
+        .def("another", [](const py_stepper& s, double y0, double t0) {
+            return std::visit([&](const auto& st) { return py_stepper{std::decay_t<decltype(st)>(st, y0, t0), s.options}; }, s.s);
+        }, "y0"_a, "t0"_a = 0.0, "another ship of the same hull at (t0, y0), sharing this one's partition (its cells are built once; "
+                                 "the same bits as a Stepper with options.anchor at this one's seat)")
         .def("copy", [](const py_stepper& s) { return py_stepper{s.s, s.options}; }, "an independent copy (sharing the append-only partition)")
         .def("__copy__", [](const py_stepper& s) { return py_stepper{s.s, s.options}; })
         .def("__getstate__", [](const py_stepper& s) {

@@ -283,3 +283,34 @@ def test_checkpoint_restore_and_set_resistance():
     st.prebuild(0.0, 10.0)
     n = st.intervals
     assert n > 10 and pickle.loads(pickle.dumps(st)).intervals == n
+
+
+def test_step_under_a_forcing_model_and_another_ship():
+    # step(dt, model): the model in absolute time; stepping a piecewise-linear thrust step by step
+    # gives what solve gives with it (as in C++, to 1e-12), and it pickles mid-run like the rest.
+    r = sectan.PowerLaw(0.05, 2.0)
+    ts = np.arange(0.0, 60.05, 0.1)
+    f = forcing.PiecewiseLinear(ts.tolist(), (0.3 + 0.2 * np.sin(0.1 * ts)).tolist())
+    st = sectan.Stepper(r, 1.0, OPT)
+    for _ in range(300):
+        st.step(0.1, f)
+    twin = pickle.loads(pickle.dumps(st))
+    for _ in range(300):
+        st.step(0.1, f)
+        twin.step(0.1, f)
+    assert (twin.lower, twin.upper) == (st.lower, st.upper)
+    sol = sectan.solve(r, f, 0.0, 1.0, st.time, OPT)
+    assert abs(st.lower - sol.lower(st.time)) <= 1e-12 and abs(st.upper - sol.upper(st.time)) <= 1e-12
+    with pytest.raises(TypeError, match="a number or a sectan.forcing model"):
+        st.step(0.1, "thrust")
+    a, b = st.copy(), st.copy()
+    a.step(0.1, 1)  # an int, and a numpy scalar, are numbers
+    b.step(0.1, np.float64(1.0))
+    st.step(0.1, 1.0)
+    assert (a.lower, a.upper) == (b.lower, b.upper) == (st.lower, st.upper)
+    # another(y0): a ship of the same hull on this one's partition equals a Stepper anchored at
+    # this one's seat (1.0), bit for bit.
+    ship = st.another(2.5, t0=1.0)
+    alone = sectan.Stepper(r, 2.5, sectan.Options(width_tol=1e-3, anchor=1.0), t0=1.0)
+    fs = forces_at(0, 2000)
+    assert ship.run(0.1, fs).tolist() == alone.run(0.1, fs).tolist()
