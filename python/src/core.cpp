@@ -19,6 +19,7 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -204,26 +205,6 @@ out_array from_eigen(const Eigen::ArrayXd& a) {
 // doubles, exact); nothing is solved again, so a Solution of a Python callable pickles too (its
 // resampled panels are kept, not the callable).
 
-/// A (rows, cols) float64 array filled row by row.
-template <class Row>
-out_array table_of(std::size_t rows, std::size_t cols, Row row) {
-    auto* out = new double[rows * cols];
-    out_array a = owned(out, {rows, cols});
-    for (std::size_t i = 0; i < rows; ++i) row(i, out + i * cols);
-    return a;
-}
-/// The rows of a pickled (n, cols) array (ValueError naming the field otherwise).
-struct table_rows {
-    in_array a;
-    std::size_t n, cols;
-    const double* operator[](std::size_t i) const { return a.data() + i * cols; }
-};
-table_rows rows_of(nb::handle h, std::size_t cols, const char* name) {
-    in_array a;
-    if (!nb::try_cast(h, a) || a.ndim() != 2 || a.shape(1) != cols)
-        throw nb::value_error(sectan::message("pickled state: ", name, " must be a float64 array of shape (n, ", cols, ")").c_str());
-    return {a, a.shape(0), cols};
-}
 /// An integer in [lo, hi] stored as a double (an enum: [0, its last value]).
 int int_of(double v, const char* name, double lo = -2147483648.0, double hi = 2147483647.0) {
     if (!(v >= lo && v <= hi) || v != std::floor(v))
@@ -231,56 +212,78 @@ int int_of(double v, const char* name, double lo = -2147483648.0, double hi = 21
     return static_cast<int>(v);
 }
 
-constexpr std::size_t segment_cols = 11, event_cols = 7, interval_cols = 6, panel_cols = 6, bound_cols = 7;
-out_array pack(const std::vector<sectan::segment<double>>& v) {
-    return table_of(v.size(), segment_cols, [&](std::size_t i, double* r) {
-        const auto& g = v[i];
-        const double x[segment_cols] = {g.t_start, g.t_end, g.y_start, g.y_end, g.slope, g.intercept, g.lo, g.hi, g.rounding,
-                                        double(int(g.kind)), double(g.cell)};
-        std::copy(x, x + segment_cols, r);
-    });
-}
-std::vector<sectan::segment<double>> segments_of(nb::handle h, const char* name) {
-    const table_rows t = rows_of(h, segment_cols, name);
-    std::vector<sectan::segment<double>> v(t.n);
-    for (std::size_t i = 0; i < t.n; ++i) {
-        const double* r = t[i];
-        v[i] = {r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8], sectan::motion(int_of(r[9], "segment kind", 0, 1)),
+/// One struct as one row of doubles and back (integers and enums exact as doubles).
+template <class S>
+struct row;
+template <>
+struct row<sectan::segment<double>> {
+    static std::array<double, 11> to(const sectan::segment<double>& g) {
+        return {g.t_start, g.t_end, g.y_start, g.y_end, g.slope, g.intercept, g.lo, g.hi, g.rounding, double(int(g.kind)), double(g.cell)};
+    }
+    static sectan::segment<double> from(const double* r) {
+        return {r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8], sectan::motion(int_of(r[9], "segment kind", 0, 1)),
                 int_of(r[10], "segment cell")};
     }
-    return v;
-}
-out_array pack(const std::vector<sectan::switch_event<double>>& v) {
-    return table_of(v.size(), event_cols, [&](std::size_t i, double* r) {
-        const auto& e = v[i];
-        const double x[event_cols] = {e.t, double(int(e.which)), double(int(e.kind)), e.y, e.edge, double(e.from_cell), double(e.to_cell)};
-        std::copy(x, x + event_cols, r);
-    });
-}
-std::vector<sectan::switch_event<double>> events_of(nb::handle h) {
-    const table_rows t = rows_of(h, event_cols, "switches");
-    std::vector<sectan::switch_event<double>> v(t.n);
-    for (std::size_t i = 0; i < t.n; ++i) {
-        const double* r = t[i];
-        v[i] = {r[0], sectan::bound(int_of(r[1], "switch bound", 0, 1)), sectan::event_kind(int_of(r[2], "switch kind", 0, 3)), r[3], r[4],
+};
+template <>
+struct row<sectan::switch_event<double>> {
+    static std::array<double, 7> to(const sectan::switch_event<double>& e) {
+        return {e.t, double(int(e.which)), double(int(e.kind)), e.y, e.edge, double(e.from_cell), double(e.to_cell)};
+    }
+    static sectan::switch_event<double> from(const double* r) {
+        return {r[0], sectan::bound(int_of(r[1], "switch bound", 0, 1)), sectan::event_kind(int_of(r[2], "switch kind", 0, 3)), r[3], r[4],
                 int_of(r[5], "switch cell"), int_of(r[6], "switch cell")};
     }
-    return v;
-}
-out_array pack(const std::vector<sectan::interval<double>>& v) {
-    return table_of(v.size(), interval_cols, [&](std::size_t i, double* r) {
-        const auto& c = v[i];
-        const double x[interval_cols] = {c.lo, c.hi, c.slope, c.intercept_above, c.intercept_below, double(int(c.kind))};
-        std::copy(x, x + interval_cols, r);
-    });
-}
-std::vector<sectan::interval<double>> intervals_of(nb::handle h) {
-    const table_rows t = rows_of(h, interval_cols, "intervals");
-    std::vector<sectan::interval<double>> v(t.n);
-    for (std::size_t i = 0; i < t.n; ++i) {
-        const double* r = t[i];
-        v[i] = {r[0], r[1], r[2], r[3], r[4], sectan::curvature(int_of(r[5], "interval curvature", 0, 3))};
+};
+template <>
+struct row<sectan::interval<double>> {
+    static std::array<double, 6> to(const sectan::interval<double>& c) {
+        return {c.lo, c.hi, c.slope, c.intercept_above, c.intercept_below, double(int(c.kind))};
     }
+    static sectan::interval<double> from(const double* r) {
+        return {r[0], r[1], r[2], r[3], r[4], sectan::curvature(int_of(r[5], "interval curvature", 0, 3))};
+    }
+};
+template <>
+struct row<fc::sampled<double>::panel> {
+    static std::array<double, 6> to(const fc::sampled<double>::panel& p) { return {p.t, p.c[0], p.c[1], p.c[2], p.c[3], p.band}; }
+    static fc::sampled<double>::panel from(const double* r) { return {r[0], {r[1], r[2], r[3], r[4]}, r[5]}; }
+};
+template <>
+struct row<sectan::bound_state<double>> {
+    static std::array<double, 7> to(const sectan::bound_state<double>& b) {
+        return {b.t, b.y, double(b.cell), double(b.hold_lo), double(b.hold_hi), double(b.holding), double(b.domain_hold)};
+    }
+    static sectan::bound_state<double> from(const double* r) {
+        return {r[0], r[1], int_of(r[2], "cell"), int_of(r[3], "hold_lo"), int_of(r[4], "hold_hi"), int_of(r[5], "holding", 0, 1) == 1,
+                int_of(r[6], "domain_hold", 0, 1) == 1};
+    }
+};
+template <class S>
+constexpr std::size_t cols_of = std::tuple_size_v<decltype(row<S>::to(std::declval<const S&>()))>;
+
+/// The structs as a (n, cols) float64 array.
+template <class S>
+out_array pack(const std::vector<S>& v) {
+    constexpr std::size_t cols = cols_of<S>;
+    auto* out = new double[v.size() * cols];
+    out_array a = owned(out, {v.size(), cols});
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        const auto x = row<S>::to(v[i]);
+        std::copy(x.begin(), x.end(), out + i * cols);
+    }
+    return a;
+}
+/// The structs of a pickled (n, cols) array (ValueError naming the field otherwise).
+template <class S>
+std::vector<S> unpack(nb::handle h, const char* name) {
+    constexpr std::size_t cols = cols_of<S>;
+    in_array a;
+    if (!nb::try_cast(h, a) || a.ndim() != 2 || a.shape(1) != cols)
+        throw nb::value_error(sectan::message("pickled state: ", name, " must be a float64 array of shape (n, ", cols, ")").c_str());
+    std::vector<S> v;
+    v.reserve(a.shape(0));
+    for (std::size_t i = 0; i < a.shape(0); ++i) v.push_back(row<S>::from(a.data() + i * cols));
     return v;
 }
 
@@ -299,12 +302,7 @@ nb::tuple solution_of<F>::state() const {
     const auto& f = sol.forcing();
     nb::object forcing;
     if constexpr (std::is_same_v<F, fc::sampled<double>>) {
-        const auto& ps = f.panel_data();
-        forcing = nb::make_tuple(table_of(ps.size(), panel_cols, [&](std::size_t i, double* r) {
-            const auto& p = ps[i];
-            const double x[panel_cols] = {p.t, p.c[0], p.c[1], p.c[2], p.c[3], p.band};
-            std::copy(x, x + panel_cols, r);
-        }), f.t_end());
+        forcing = nb::make_tuple(pack(f.panel_data()), f.t_end());
     } else {
         forcing = nb::cast(f, nb::rv_policy::copy);
     }
@@ -319,8 +317,10 @@ void set_solution_state(py_solution* s, const nb::tuple& st) {
     auto build = [&](auto forcing) {
         using F = decltype(forcing);
         sectan::solution_parts<double, F> p{std::move(forcing), nb::cast<double>(st[2]), nb::cast<double>(st[3]),
-                                            segments_of(st[4], "lower segments"), segments_of(st[5], "upper segments"),
-                                            events_of(st[6]), intervals_of(st[7]), nb::cast<double>(st[8])};
+                                            unpack<sectan::segment<double>>(st[4], "lower segments"),
+                                            unpack<sectan::segment<double>>(st[5], "upper segments"),
+                                            unpack<sectan::switch_event<double>>(st[6], "switches"),
+                                            unpack<sectan::interval<double>>(st[7], "intervals"), nb::cast<double>(st[8])};
         new (s) py_solution{std::make_shared<const solution_of<F>>(sectan::solution<double, F>::from_parts(std::move(p)))};
     };
     if (tag == "Constant") return build(nb::cast<fc::constant<double>>(st[1]));
@@ -331,9 +331,7 @@ void set_solution_state(py_solution* s, const nb::tuple& st) {
     if (tag != "sampled") throw nb::value_error(("pickled state: unknown forcing '" + tag + "'").c_str());
     const nb::tuple ft = nb::cast<nb::tuple>(st[1]);
     if (ft.size() != 2) throw nb::value_error("pickled state: a resampled forcing is (panels, t_end)");
-    const table_rows t = rows_of(ft[0], panel_cols, "forcing panels");
-    std::vector<fc::sampled<double>::panel> ps(t.n);
-    for (std::size_t i = 0; i < t.n; ++i) ps[i] = {t[i][0], {t[i][1], t[i][2], t[i][3], t[i][4]}, t[i][5]};
+    auto ps = unpack<fc::sampled<double>::panel>(ft[0], "forcing panels");
     build(fc::sampled<double>(std::move(ps), nb::cast<double>(ft[1])));
 }
 
@@ -349,24 +347,6 @@ bound_tuple to_tuple(const sectan::bound_state<double>& b) { return {b.t, b.y, b
 sectan::bound_state<double> bound_of(const bound_tuple& b) {
     return {std::get<0>(b), std::get<1>(b), std::get<2>(b), std::get<3>(b), std::get<4>(b), std::get<5>(b), std::get<6>(b)};
 }
-out_array pack(const std::vector<sectan::bound_state<double>>& v) {
-    return table_of(v.size(), bound_cols, [&](std::size_t i, double* r) {
-        const auto& b = v[i];
-        const double x[bound_cols] = {b.t, b.y, double(b.cell), double(b.hold_lo), double(b.hold_hi), double(b.holding), double(b.domain_hold)};
-        std::copy(x, x + bound_cols, r);
-    });
-}
-std::vector<sectan::bound_state<double>> bounds_of(nb::handle h, const char* name) {
-    const table_rows t = rows_of(h, bound_cols, name);
-    std::vector<sectan::bound_state<double>> v(t.n);
-    for (std::size_t i = 0; i < t.n; ++i) {
-        const double* r = t[i];
-        v[i] = {r[0], r[1], int_of(r[2], "cell"), int_of(r[3], "hold_lo"), int_of(r[4], "hold_hi"), int_of(r[5], "holding", 0, 1) == 1,
-                int_of(r[6], "domain_hold", 0, 1) == 1};
-    }
-    return v;
-}
-
 /// The resistance a stepper or fleet of this variant alternative holds, or a TypeError naming both.
 template <class R>
 const R& same_resistance(nb::handle r, const char* what) {
@@ -833,7 +813,8 @@ NB_MODULE(_core, m) {
             if (st.size() != 7) throw nb::value_error("pickled state: a Fleet's state is a tuple of 7 items");
             const sectan::options o = nb::cast<sectan::options>(st[1]);
             const sectan::fleet_state<double> x{extent_of(nb::cast<extent_tuple>(st[2])), nb::cast<double>(st[3]),
-                                                bounds_of(st[5], "fleet lower"), bounds_of(st[6], "fleet upper"), nb::cast<bool>(st[4])};
+                                                unpack<sectan::bound_state<double>>(st[5], "fleet lower"),
+                                                unpack<sectan::bound_state<double>>(st[6], "fleet upper"), nb::cast<bool>(st[4])};
             new (f) py_fleet{with_resistance(st[0], [&](const auto& res) {
                 using R = std::decay_t<decltype(res)>;
                 return front_of<sectan::fleet>(std::in_place_type<sectan::fleet<double, R>>, res, o, x);

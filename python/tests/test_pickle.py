@@ -14,20 +14,16 @@ import pytest
 
 import sectan
 from sectan import forcing
+from test_core import CASES, OPT
 
-OPT = sectan.Options(width_tol=1e-3)
 PROTOCOLS = range(pickle.HIGHEST_PROTOCOL + 1)
 TS = np.linspace(0.0, 4.0, 3601)
-SOLUTIONS = {
-    "callable": lambda: sectan.solve(sectan.PowerLaw(1.0, 2.0), lambda t: t * t + 1, 0.0, 4.0, 4.0, options=OPT),
-    "polynomial": lambda: sectan.solve(sectan.PowerLaw(1.0, 2.0), forcing.Polynomial([1.0, 0.0, 1.0]), 0.0, 4.0, 4.0, OPT),
-    "pwconst": lambda: sectan.solve(sectan.PowerLaw(0.5, 2.0), forcing.PiecewiseConstant([0.0, 1.0, 2.5], [2.0, 0.5, 3.0]),
-                                    0.0, 1.0, 4.0, OPT),
-    "pwlinear": lambda: sectan.solve(sectan.SignedPowerLaw(0.5, 2.0), forcing.PiecewiseLinear([0.0, 2.0, 4.0], [1.0, -1.0, 2.0]),
-                                     0.0, 0.5, 4.0, OPT),
-    "sinusoid": lambda: sectan.solve(sectan.PowerSum([(0.1, 1.0), (0.5, 2.0)]), forcing.Sinusoid(2.0, 3.0, 0.5), 0.0, 0.0, 4.0, OPT),
-    "number": lambda: sectan.solve(sectan.PowerLaw(1.0, 2.0), 2.0, 0.0, 0.5, 4.0, sectan.Options(edges=[0.0, 0.5, 1.0, 1.5])),
-}
+# test_core's five cases (a Python callable, resampled, among them) and two more forcings.
+SOLUTIONS = dict(
+    CASES,
+    sinusoid=lambda: sectan.solve(sectan.PowerSum([(0.1, 1.0), (0.5, 2.0)]), forcing.Sinusoid(2.0, 3.0, 0.5), 0.0, 0.0, 4.0, OPT),
+    number=lambda: sectan.solve(sectan.PowerLaw(1.0, 2.0), 2.0, 0.0, 0.5, 4.0, sectan.Options(edges=[0.0, 0.5, 1.0, 1.5])),
+)
 
 
 def same_solution(a, b):
@@ -187,7 +183,7 @@ def states_mid_run():
     run_stepper(st, 0, 700)
     fl = FLEETS["per_cell"]()
     fl.run(0.1, fleet_forces(0, 800, len(fl)))
-    return SOLUTIONS["callable"](), st, fl
+    return SOLUTIONS["quickstart"](), st, fl
 
 
 def test_pickle_in_a_subprocess():
