@@ -312,6 +312,15 @@ class TakagiSugeno:
     def to_json(self) -> str:
         """the model as JSON, schema sectan.takagi_sugeno/1"""
 
+    def __getstate__(self) -> tuple[NDArray[numpy.float64]]:
+        """
+        (bands,): a (n, 9) array of lo, hi, a, b, B, above, below, width, curvature
+        """
+
+    def __setstate__(self, state: tuple[object]) -> None: ...
+
+    def __reduce__(self) -> object: ...
+
 def solve(resistance: object, forcing: object, t0: float, y0: float, t_end: float, options: Options = ...) -> Solution:
     """
     Solves y' + R(y) = F(t), y(t0) = y0 on [t0, t_end] as a guaranteed bracket. forcing: a sectan.forcing model, a number, or a callable float(float) (resampled into cubic pieces with an error band; called with the GIL).

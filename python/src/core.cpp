@@ -259,6 +259,15 @@ struct row<sectan::bound_state<double>> {
                 int_of(r[6], "domain_hold", 0, 1) == 1};
     }
 };
+template <>
+struct row<sectan::local_model<double>> {
+    static std::array<double, 9> to(const sectan::local_model<double>& m) {
+        return {m.lo, m.hi, m.a, m.secant, m.tangent, m.above, m.below, m.width, double(int(m.kind))};
+    }
+    static sectan::local_model<double> from(const double* r) {
+        return {r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], sectan::curvature(int_of(r[8], "band curvature", 0, 3))};
+    }
+};
 template <class S>
 constexpr std::size_t cols_of = std::tuple_size_v<decltype(row<S>::to(std::declval<const S&>()))>;
 
@@ -621,7 +630,13 @@ NB_MODULE(_core, m) {
         .def("excess", &ts_model::excess, "y"_a, "how far G leaves band_of(y)'s strip at y (<= 0 inside)")
         .def("containment", &ts_model::containment, "y_lo"_a, "y_hi"_a, "samples"_a = 64,
              "the largest excess on samples points per band of [y_lo, y_hi] (<= 0: the condition holds)")
-        .def("to_json", &ts_model::to_json, "the model as JSON, schema sectan.takagi_sugeno/1");
+        .def("to_json", &ts_model::to_json, "the model as JSON, schema sectan.takagi_sugeno/1")
+        .def("__getstate__", [](const ts_model& t) { return std::make_tuple(pack(t.bands())); },
+             "(bands,): a (n, 9) array of lo, hi, a, b, B, above, below, width, curvature")
+        .def("__setstate__", [](ts_model* t, const std::tuple<nb::object>& st) {
+            new (t) ts_model(unpack<sectan::local_model<double>>(std::get<0>(st), "bands"));
+        }, "state"_a)
+        .def("__reduce__", &reduce);
 
     m.def("solve", &solve_py, "resistance"_a, "forcing"_a, "t0"_a, "y0"_a, "t_end"_a, "options"_a = sectan::options{},
           "Solves y' + R(y) = F(t), y(t0) = y0 on [t0, t_end] as a guaranteed bracket. forcing: a sectan.forcing model, "

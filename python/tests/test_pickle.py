@@ -41,6 +41,14 @@ def test_solution_pickles_bit_for_bit(name, protocol):
     same_solution(sol, pickle.loads(pickle.dumps(sol, protocol=protocol)))
 
 
+def test_takagi_sugeno_pickles():
+    fz = SOLUTIONS["polynomial"]().takagi_sugeno()
+    ys = np.linspace(1.0, 4.0, 301)
+    for back in [pickle.loads(pickle.dumps(fz, protocol=p)) for p in PROTOCOLS] + [copy.deepcopy(fz)]:
+        assert back.bands == fz.bands and back.to_json() == fz.to_json()
+        assert back.resistance(ys).tolist() == fz.resistance(ys).tolist()
+
+
 @pytest.mark.parametrize("name", sorted(SOLUTIONS))
 def test_solution_deepcopy_and_copy(name):
     sol = SOLUTIONS[name]()
