@@ -80,7 +80,7 @@ struct solution_api {
     virtual std::size_t segments(sectan::bound b) const = 0;
     virtual std::size_t switches() const = 0;
     virtual std::vector<sectan::local_model<double>> local_models() const = 0;
-    virtual nb::tuple state() const = 0; // for pickling: solution_state below
+    virtual nb::tuple state() const = 0; // Solution.__getstate__
 };
 template <class F>
 struct solution_of final : solution_api {
@@ -107,17 +107,24 @@ py_solution wrap(sectan::solution<double, F>&& s) {
     return {std::make_shared<const solution_of<F>>(std::move(s))};
 }
 
+/// fn(the C++ forcing model f is), or nullopt when f is none (a number, a callable, ...).
+template <class Fn>
+auto with_forcing_model(nb::handle f, Fn&& fn) -> std::optional<decltype(fn(std::declval<const fc::constant<double>&>()))> {
+    if (nb::isinstance<fc::constant<double>>(f)) return fn(nb::cast<const fc::constant<double>&>(f));
+    if (nb::isinstance<fc::polynomial<double>>(f)) return fn(nb::cast<const fc::polynomial<double>&>(f));
+    if (nb::isinstance<fc::piecewise_constant<double>>(f)) return fn(nb::cast<const fc::piecewise_constant<double>&>(f));
+    if (nb::isinstance<fc::piecewise_linear<double>>(f)) return fn(nb::cast<const fc::piecewise_linear<double>&>(f));
+    if (nb::isinstance<fc::sinusoid<double>>(f)) return fn(nb::cast<const fc::sinusoid<double>&>(f));
+    return std::nullopt;
+}
+
 py_solution solve_py(nb::handle r, nb::handle f, double t0, double y0, double t_end, const sectan::options& o) {
     return with_resistance(r, [&](const auto& res) -> py_solution {
         auto run = [&](const auto& model) {
             nb::gil_scoped_release release;
             return wrap(sectan::solve(res, model, t0, y0, t_end, o));
         };
-        if (nb::isinstance<fc::constant<double>>(f)) return run(nb::cast<const fc::constant<double>&>(f));
-        if (nb::isinstance<fc::polynomial<double>>(f)) return run(nb::cast<const fc::polynomial<double>&>(f));
-        if (nb::isinstance<fc::piecewise_constant<double>>(f)) return run(nb::cast<const fc::piecewise_constant<double>&>(f));
-        if (nb::isinstance<fc::piecewise_linear<double>>(f)) return run(nb::cast<const fc::piecewise_linear<double>&>(f));
-        if (nb::isinstance<fc::sinusoid<double>>(f)) return run(nb::cast<const fc::sinusoid<double>&>(f));
+        if (auto sol = with_forcing_model(f, run)) return std::move(*sol);
         if (PyFloat_Check(f.ptr()) || PyLong_Check(f.ptr())) return run(fc::constant<double>{nb::cast<double>(f)});
         if (!PyCallable_Check(f.ptr()))
             throw nb::type_error("forcing must be a sectan.forcing model, a number or a callable float(float)");
@@ -669,11 +676,7 @@ NB_MODULE(_core, m) {
         }, "dt"_a, "f_start"_a, "f_end"_a, "advances by dt with the forcing linear from f_start to f_end")
         .def("step", [](py_stepper& s, double dt, nb::handle f) {
             std::visit([&](auto& st) {
-                if (nb::isinstance<fc::constant<double>>(f)) return st.step(dt, nb::cast<const fc::constant<double>&>(f));
-                if (nb::isinstance<fc::polynomial<double>>(f)) return st.step(dt, nb::cast<const fc::polynomial<double>&>(f));
-                if (nb::isinstance<fc::piecewise_constant<double>>(f)) return st.step(dt, nb::cast<const fc::piecewise_constant<double>&>(f));
-                if (nb::isinstance<fc::piecewise_linear<double>>(f)) return st.step(dt, nb::cast<const fc::piecewise_linear<double>&>(f));
-                if (nb::isinstance<fc::sinusoid<double>>(f)) return st.step(dt, nb::cast<const fc::sinusoid<double>&>(f));
+                if (with_forcing_model(f, [&](const auto& model) { st.step(dt, model); return true; })) return;
                 double force = 0.0; // an int or a numpy scalar, which the float overload took only with conversion
                 if (!nb::try_cast(f, force)) throw nb::type_error("Stepper.step: forcing must be a number or a sectan.forcing model");
                 st.step(dt, force);
