@@ -25,6 +25,7 @@
 #include <sectan/engine/engine.hpp>
 #include <sectan/forcing.hpp>
 #include <sectan/options.hpp>
+#include <sectan/state.hpp>
 
 #include <memory>
 
@@ -53,6 +54,23 @@ public:
         cold_->engine.require_start(y0, "y0");
         detail::require_finite_arg(t0, "t0");
         seat(t0, y0, y0, cold_->engine.locate(y0));
+    }
+
+    /// The stepper whose state() was s, rebuilt with the resistance and options it had: steps on
+    /// exactly as that one would (in another process too). Throws invalid_argument when s does not
+    /// fit them (the partition they grow differs, a cell is missing, a value is not finite).
+    stepper(R r, const options& o, const stepper_state<T>& s)
+        : cold_(std::make_unique<cold_state>(cold_state{std::move(r), o, {}, {}, {}, {}, {}})) {
+        cold_state& c = *cold_;
+        engine_type e = detail::make_engine<T>(c.r, c.opts, T(3600));
+        e.rebuild(s.partition);
+        c.engine = std::move(e);
+        c.lo = c.engine.import_bound(bound::lower, s.lower, "stepper state: lower");
+        c.hi = c.engine.import_bound(bound::upper, s.upper, "stepper state: upper");
+        if (!(s.lower.t == s.upper.t) || !(s.lower.y <= s.upper.y))
+            throw invalid_argument(detail::message("stepper state: the bounds (t = ", s.lower.t, ", y = ", s.lower.y, ") and (t = ", s.upper.t,
+                                                   ", y = ", s.upper.y, ") are not one bracket"));
+        pull();
     }
 
     /// Advances by dt with the forcing F held constant over [t, t + dt].
@@ -156,6 +174,13 @@ public:
         pull();
     }
 
+    /// The state as plain values (sectan::stepper_state): stepper(resistance(), options, state())
+    /// continues bit for bit.
+    [[nodiscard]] stepper_state<T> state() const {
+        const auto c = checkpoint();
+        return {cold_->engine.extent(), engine_type::export_bound(c.lower), engine_type::export_bound(c.upper)};
+    }
+
     stepper(const stepper& o)
         : t_(o.t_), y_lo_(o.y_lo_), y_hi_(o.y_hi_), dt_(o.dt_), step_(o.step_), cold_(std::make_unique<cold_state>(*o.cold_)) {}
     stepper(stepper&&) noexcept = default;
@@ -251,5 +276,7 @@ template <class R, class T>
 stepper(R, T, const options&) -> stepper<T, R>;
 template <class R, class T>
 stepper(R, T) -> stepper<T, R>;
+template <class R, class T>
+stepper(R, const options&, const stepper_state<T>&) -> stepper<T, R>;
 
 } // namespace sectan

@@ -13,25 +13,37 @@ from sectan._core import forcing as forcing
 
 
 class CurvatureError(ValueError):
-    pass
+    """
+    A resistance whose curvature on an interval cannot be bracketed: mixed curvature without split points, or no tangent point (sectan::curvature_error)
+    """
 
 class InvalidArgument(ValueError):
-    pass
+    """
+    A parameter has an invalid value; the message names it (sectan::invalid_argument)
+    """
 
 class ForcingError(RuntimeError):
-    pass
+    """
+    The forcing returned a value that is not finite; the message names t (sectan::forcing_error)
+    """
 
 class DomainError(RuntimeError):
-    pass
+    """
+    The solution would leave the resistance's domain (sectan::domain_error)
+    """
 
 class BlowUpError(RuntimeError):
-    pass
+    """
+    The bounds grow without limit: finite-time blow-up (sectan::blow_up_error)
+    """
 
 class SolverError(RuntimeError):
-    pass
+    """A solver failed or a safety limit was reached (sectan::solver_error)"""
 
 class InputError(RuntimeError):
-    pass
+    """
+    Malformed input data; the message names file, line and column (sectan::input_error)
+    """
 
 class Options:
     """
@@ -99,6 +111,8 @@ class Options:
 
     def __setstate__(self, arg: tuple[float | None, Sequence[float], float | None, float | None, float, int, int, int], /) -> None: ...
 
+    def __reduce__(self) -> object: ...
+
     def __repr__(self) -> str: ...
 
 class PowerLaw:
@@ -118,13 +132,17 @@ class PowerLaw:
     @l.setter
     def l(self, arg: float, /) -> None: ...
 
-    def value(self, y: float) -> float: ...
+    def value(self, y: float) -> float:
+        """R(y)"""
 
-    def derivative(self, y: float) -> float: ...
+    def derivative(self, y: float) -> float:
+        """R'(y)"""
 
     def __getstate__(self) -> tuple[float, float]: ...
 
     def __setstate__(self, arg: tuple[float, float], /) -> None: ...
+
+    def __reduce__(self) -> object: ...
 
     def __repr__(self) -> str: ...
 
@@ -145,13 +163,17 @@ class SignedPowerLaw:
     @l.setter
     def l(self, arg: float, /) -> None: ...
 
-    def value(self, y: float) -> float: ...
+    def value(self, y: float) -> float:
+        """R(y)"""
 
-    def derivative(self, y: float) -> float: ...
+    def derivative(self, y: float) -> float:
+        """R'(y)"""
 
     def __getstate__(self) -> tuple[float, float]: ...
 
     def __setstate__(self, arg: tuple[float, float], /) -> None: ...
+
+    def __reduce__(self) -> object: ...
 
     def __repr__(self) -> str: ...
 
@@ -165,13 +187,17 @@ class PowerSum:
     @property
     def terms(self) -> list[tuple[float, float]]: ...
 
-    def value(self, y: float) -> float: ...
+    def value(self, y: float) -> float:
+        """R(y)"""
 
-    def derivative(self, y: float) -> float: ...
+    def derivative(self, y: float) -> float:
+        """R'(y)"""
 
     def __getstate__(self) -> tuple[list[tuple[float, float]]]: ...
 
     def __setstate__(self, arg: tuple[Sequence[tuple[float, float]]], /) -> None: ...
+
+    def __reduce__(self) -> object: ...
 
     def __repr__(self) -> str: ...
 
@@ -245,6 +271,15 @@ class Solution:
     def takagi_sugeno(self) -> TakagiSugeno:
         """the bands as a Takagi-Sugeno fuzzy model (sectan.TakagiSugeno)"""
 
+    def __getstate__(self) -> tuple:
+        """
+        (forcing name, forcing, t0, t_end, lower, upper, switches, intervals, max_width): the segments as they are, nothing solved again (a callable forcing is kept as its resampled panels)
+        """
+
+    def __setstate__(self, state: tuple) -> None: ...
+
+    def __reduce__(self) -> object: ...
+
 class TakagiSugeno:
     """
     The bands' local models blended by triangular memberships (peaks at the band centres, feet at the neighbouring centres, shoulders at the ends): G(y) = sum_k mu_k(y) (a_k y + (above_k + below_k)/2). While G stays between each band's lines on the speeds visited, the speed of z' = F - G(z) stays in the bracket (containment() checks that condition).
@@ -277,12 +312,42 @@ class TakagiSugeno:
     def to_json(self) -> str:
         """the model as JSON, schema sectan.takagi_sugeno/1"""
 
+    def __getstate__(self) -> tuple[NDArray[numpy.float64]]:
+        """
+        (bands,): a (n, 9) array of lo, hi, a, b, B, above, below, width, curvature
+        """
+
+    def __setstate__(self, state: tuple[object]) -> None: ...
+
+    def __reduce__(self) -> object: ...
+
 def solve(resistance: object, forcing: object, t0: float, y0: float, t_end: float, options: Options = ...) -> Solution:
     """
     Solves y' + R(y) = F(t), y(t0) = y0 on [t0, t_end] as a guaranteed bracket. forcing: a sectan.forcing model, a number, or a callable float(float) (resampled into cubic pieces with an error band; called with the GIL).
     """
 
+class StepStatus(enum.Enum):
+    """What Stepper.try_step returns instead of raising"""
+
+    ok = 0
+
+    invalid_argument = 1
+    """bad dt or force (InvalidArgument)"""
+
+    domain_error = 2
+    """the speed would leave the resistance's domain (DomainError)"""
+
+    blow_up = 3
+    """finite-time blow-up (BlowUpError)"""
+
+    failed = 4
+    """any other failure (e.g. max_segments reached: SolverError)"""
+
 class FleetLayout(enum.Enum):
+    """
+    Where a Fleet keeps its step factors: a copy per ship (per_ship) or one table per cell (per_cell, large fleets); automatic picks
+    """
+
     automatic = 0
 
     per_ship = 1
@@ -304,36 +369,95 @@ class Stepper:
     def step(self, dt: float, f_start: float, f_end: float) -> None:
         """advances by dt with the forcing linear from f_start to f_end"""
 
+    @overload
+    def step(self, dt: float, forcing: object) -> None:
+        """
+        advances by dt under a sectan.forcing model in absolute time (its breaks inside the step respected)
+        """
+
     def run(self, dt: float, forces: Annotated[NDArray[numpy.float64], dict(order='C', device='cpu', writable=False)]) -> NDArray[numpy.float64]:
         """
         steps len(forces) times by dt, forces[i] held over step i: (n, 2) array of lower, upper after each step
         """
 
     @property
-    def time(self) -> float: ...
+    def time(self) -> float:
+        """t"""
 
     @property
-    def lower(self) -> float: ...
+    def lower(self) -> float:
+        """the lower bound at time"""
 
     @property
-    def upper(self) -> float: ...
+    def upper(self) -> float:
+        """the upper bound at time"""
 
     @property
-    def mid(self) -> float: ...
+    def mid(self) -> float:
+        """(lower + upper) / 2"""
 
     @property
-    def width(self) -> float: ...
+    def width(self) -> float:
+        """upper - lower"""
 
     @property
-    def intervals(self) -> int: ...
+    def intervals(self) -> int:
+        """the number of sub-intervals of y created so far"""
 
     def prebuild(self, y_lo: float, y_hi: float) -> None:
         """creates the sub-intervals covering [y_lo, y_hi] now"""
+
+    def try_step(self, dt: float, force: float) -> StepStatus:
+        """
+        as step(dt, force), but bad input or a failure is returned as a StepStatus instead of raised; invalid_argument leaves the state untouched, after another failure it is unspecified: restore a checkpoint
+        """
+
+    @property
+    def resistance(self) -> object:
+        """a copy of the resistance the bounds follow"""
+
+    @property
+    def options(self) -> Options:
+        """a copy of the options it was built with"""
+
+    def set_resistance(self, resistance: object) -> None:
+        """
+        changes the resistance (of the same kind; a sea-state change): both bounds keep their values, which still bracket the true state, and go on with lines of the new resistance (a new partition, seated at lower)
+        """
+
+    def checkpoint(self) -> StepperCheckpoint:
+        """
+        the full state, cheaply (it shares the partition): restore(cp) and stepping on gives exactly what stepping on from here gives. In this process only; pickle the Stepper to keep a state elsewhere
+        """
+
+    def restore(self, checkpoint: StepperCheckpoint) -> None:
+        """
+        goes back to a checkpoint (of this Stepper or another with the same kind of resistance), its resistance included
+        """
+
+    def another(self, y0: float, t0: float = 0.0) -> Stepper:
+        """
+        another ship of the same hull at (t0, y0), sharing this one's partition (its cells are built once; the same bits as a Stepper with options.anchor at this one's seat)
+        """
 
     def copy(self) -> Stepper:
         """an independent copy (sharing the append-only partition)"""
 
     def __copy__(self) -> Stepper: ...
+
+    def __getstate__(self) -> tuple:
+        """
+        (resistance, options, partition, lower, upper): sectan::stepper_state, exact; the partition is rebuilt from where it was seated and how far it had grown
+        """
+
+    def __setstate__(self, state: tuple[object, Options, tuple[float, float, int, int, float, float], tuple[float, float, int, int, int, bool, bool], tuple[float, float, int, int, int, bool, bool]]) -> None: ...
+
+    def __reduce__(self) -> object: ...
+
+class StepperCheckpoint:
+    """
+    What Stepper.checkpoint() returns, for Stepper.restore() (in this process only)
+    """
 
 class Fleet:
     """
@@ -351,26 +475,59 @@ class Fleet:
         """
 
     @property
-    def time(self) -> float: ...
+    def time(self) -> float:
+        """t (every ship's)"""
 
     @property
-    def lower(self) -> NDArray[numpy.float64]: ...
+    def lower(self) -> NDArray[numpy.float64]:
+        """lower bounds (a copy), one per ship"""
 
     @property
-    def upper(self) -> NDArray[numpy.float64]: ...
+    def upper(self) -> NDArray[numpy.float64]:
+        """upper bounds (a copy), one per ship"""
 
     @property
-    def mid(self) -> NDArray[numpy.float64]: ...
+    def mid(self) -> NDArray[numpy.float64]:
+        """(lower + upper) / 2, one per ship"""
 
     @property
-    def width(self) -> NDArray[numpy.float64]: ...
+    def width(self) -> NDArray[numpy.float64]:
+        """upper - lower, one per ship"""
 
     def __len__(self) -> int: ...
 
     @property
-    def intervals(self) -> int: ...
+    def intervals(self) -> int:
+        """the number of sub-intervals of y created so far"""
 
     @property
-    def layout(self) -> FleetLayout: ...
+    def layout(self) -> FleetLayout:
+        """the layout chosen: FleetLayout.per_ship or per_cell"""
 
-    def prebuild(self, y_lo: float, y_hi: float) -> None: ...
+    def prebuild(self, y_lo: float, y_hi: float) -> None:
+        """creates the sub-intervals covering [y_lo, y_hi] now"""
+
+    @property
+    def slow_last_step(self) -> int:
+        """how many ship-bounds took the full crossing logic in the last step"""
+
+    @property
+    def scalar_last_step(self) -> int:
+        """how many ships the last step redid on the scalar path"""
+
+    @property
+    def resistance(self) -> object:
+        """a copy of the resistance"""
+
+    @property
+    def options(self) -> Options:
+        """a copy of the options it was built with"""
+
+    def __getstate__(self) -> tuple:
+        """
+        (resistance, options, partition, t, per_cell, lower, upper): sectan::fleet_state, exact; lower and upper are (ships, 7) arrays of t, y, cell, hold_lo, hold_hi, holding, domain_hold
+        """
+
+    def __setstate__(self, state: tuple) -> None: ...
+
+    def __reduce__(self) -> object: ...
