@@ -18,6 +18,9 @@
 //                                                                                  (grown from 1)
 //   T              r.second_derivative_bound(lo, hi)  a bound on |R''|: lets the engine bracket
 //                                                 an interval of mixed curvature   (refused)
+//   T              r.third_derivative_bound(lo, hi)   a rigorous bound on |R'''| (+inf where it is
+//                                                 unbounded): enables the Riccati bracket order
+//                                                 on such intervals      (linear order only)
 //   void           r.validate()                   throws sectan::invalid_argument  (no check)
 //
 // ForcingModel F (T = F::scalar_type), required:
@@ -87,6 +90,10 @@ template <class R, class T = double>
 concept HasSecondDerivativeBound = requires(const R& r, T y) {
     { r.second_derivative_bound(y, y) } -> std::convertible_to<T>;
 };
+template <class R, class T = double>
+concept HasThirdDerivativeBound = requires(const R& r, T y) {
+    { r.third_derivative_bound(y, y) } -> std::convertible_to<T>;
+};
 /// A resistance or forcing that checks its own parameters.
 template <class X>
 concept HasValidate = requires(const X& x) { x.validate(); };
@@ -128,6 +135,14 @@ template <class R, class T>
         return T(r.domain_min());
     else
         return -infinity<T>;
+}
+/// max |R'''| on [lo, hi]; +inf when the resistance does not say (the cell keeps its lines).
+template <class R, class T>
+[[nodiscard]] T third_derivative_bound_of(const R& r, T lo, T hi) {
+    if constexpr (HasThirdDerivativeBound<R, T>)
+        return T(r.third_derivative_bound(lo, hi));
+    else
+        return infinity<T>;
 }
 template <class R, class T>
 [[nodiscard]] std::vector<T> split_points_of(const R& r) {

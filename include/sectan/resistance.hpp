@@ -58,6 +58,23 @@ template <class T>
     }
     return std::numeric_limits<T>::quiet_NaN();
 }
+/// max(|lo|^q, |hi|^q) on an interval that does not straddle 0 (|y|^q is monotone there), and
+/// on one that does, max(|lo|, |hi|)^q for q >= 0 (+inf for q < 0: unbounded at 0).
+template <class T>
+[[nodiscard]] inline T abs_power_max(T lo, T hi, T q) {
+    using std::pow;
+    if (q == T(0)) return T(1);
+    const T a = abs_of(lo), b = abs_of(hi);
+    if (lo < T(0) && hi > T(0)) return q > T(0) ? pow(std::max(a, b), q) : infinity<T>;
+    return std::max(pow(a, q), pow(b, q)); // pow(0, q < 0) = +inf
+}
+/// |d l (l-1) (l-2)| max |y|^(l-3): the bound on |R'''| of d y^l, outward by [derivative-bound].
+template <class T>
+[[nodiscard]] inline T power_third_bound(T d, T l, T lo, T hi) {
+    const T k = abs_of(d * l * (l - T(1)) * (l - T(2)));
+    if (k == T(0)) return T(0);
+    return k * abs_power_max(lo, hi, l - T(3)) * (T(1) + numeric::rounding::derivative_bound<T>);
+}
 } // namespace detail
 
 /// R(y) = d * y^l. Any real l other than 0 and 1, d != 0. For integer l > 0 it is defined for
@@ -90,6 +107,11 @@ struct power_law {
     }
     /// Closed form of R'(Y) = a: Y = (a / (l d))^(1/(l-1)).
     [[nodiscard]] T tangent_point(T a, T lo, T hi) const { return detail::power_tangent_point(d, l, a, lo, hi, whole_line()); }
+    /// max |R'''| on [lo, hi] (the Riccati order): 0 for l = 2, +inf at 0 for l < 3 and outside the domain.
+    [[nodiscard]] T third_derivative_bound(T lo, T hi) const {
+        if (lo < T(0) && !whole_line()) return detail::infinity<T>;
+        return detail::power_third_bound(d, l, lo, hi);
+    }
     void validate() const {
         detail::require_finite(d, "power_law.d");
         detail::require_finite(l, "power_law.l");
@@ -126,6 +148,13 @@ struct signed_power_law {
     }
     [[nodiscard]] std::vector<T> split_points() const { return {T(0)}; }
     [[nodiscard]] T tangent_point(T a, T lo, T hi) const { return detail::power_tangent_point(d, l, a, lo, hi, true); }
+    /// max |R'''| on [lo, hi] (the Riccati order). Across 0 R is smooth only for odd integer l
+    /// (d y^l); otherwise R'' jumps (l = 2) or R''' is unbounded there: +inf.
+    [[nodiscard]] T third_derivative_bound(T lo, T hi) const {
+        using std::fmod;
+        if (lo < T(0) && hi > T(0) && !(detail::is_integer(l) && fmod(detail::scalar_part(l), 2.0) == 1.0)) return detail::infinity<T>;
+        return detail::power_third_bound(d, l, lo, hi);
+    }
     void validate() const {
         detail::require_finite(d, "signed_power_law.d");
         detail::require_finite(l, "signed_power_law.l");
@@ -203,6 +232,17 @@ public:
         return std::max(abs(r.lo), abs(r.hi));
     }
     [[nodiscard]] std::vector<T> split_points() const { return inflections_; }
+    /// max |R'''| on [lo, hi] (the Riccati order): the sum of each term's bound; +inf for a
+    /// non-integer power on y < 0 or a power below 3 at 0.
+    [[nodiscard]] T third_derivative_bound(T lo, T hi) const {
+        T s = T(0);
+        for (const auto& t : terms_) {
+            if (t.c == T(0) || t.p == T(0) || t.p == T(1) || t.p == T(2)) continue;
+            if (lo < T(0) && !detail::is_integer(t.p)) return detail::infinity<T>;
+            s += detail::power_third_bound(t.c, t.p, lo, hi);
+        }
+        return s * (T(1) + numeric::rounding::power_sum<T>(terms_.size()));
+    }
 
     void validate() const {
         if (terms_.empty()) throw invalid_argument("power_sum has no terms");

@@ -71,6 +71,24 @@ template <class T>
 [[nodiscard]] inline T power_sum(std::size_t terms) {
     return T(8) * T(terms) * unit_roundoff<T>;
 }
+/// [derivative-bound] a bound on |R'''| from pow and a product of four factors, made outward.
+template <class T>
+inline const T derivative_bound = T(16) * unit_roundoff<T>;
+/// [riccati-disc] D = a^2 + 4 c g from error-free products: ~3 u of |D| plus u^2 of the terms.
+template <class T>
+inline const T riccati_disc = T(16) * unit_roundoff<T>;
+/// [riccati-t] T = tau tanh(s)/s (tan(s)/s): sqrt, two products, tanh/tan, one division.
+template <class T>
+inline const T riccati_t = T(32) * unit_roundoff<T>;
+/// [riccati-terms] N = y_s + T P, Dn = 1 + T Q and the quotient: ~4 roundings of their terms.
+template <class T>
+inline const T riccati_terms = T(16) * unit_roundoff<T>;
+/// [riccati-input] g = F +- band - intercept, moved outward so the flow solved is the bound's.
+template <class T>
+inline const T riccati_input = T(8) * unit_roundoff<T>;
+/// [quadratic] a cell's quadratics: R at three points minus c y^2 + a y, their spread.
+template <class T>
+inline const T quadratic = T(64) * unit_roundoff<T>;
 /// [curvature-slack] R'' of a power_sum within this of 0 counts as 0 (cancelling terms).
 template <class T>
 [[nodiscard]] inline T curvature_slack(std::size_t terms) {
