@@ -7,6 +7,16 @@
 
 namespace sectan {
 
+/// The bracket solve() builds (docs/method.md "Riccati brackets"). Steppers and fleets always
+/// use the linear order.
+enum class bracket_order {
+    linear,   ///< secant/tangent lines: strip width ~ h^2 in the cell width h
+    riccati,  ///< quadratics where tighter (strip ~ h^3), solved in closed form: for
+              ///< piecewise-constant forcing and a resistance with third_derivative_bound();
+              ///< otherwise the linear order
+    automatic ///< riccati where it applies, else linear
+};
+
 /// How to partition y. Set width_tol (adaptive) or edges (explicit), not both; neither means
 /// width_tol = 1e-6.
 struct options {
@@ -30,6 +40,8 @@ struct options {
     std::size_t max_segments = 50'000'000;
     /// Adaptive mode: how often the partition may be refined (each time 2x finer) to meet width_tol.
     int max_refinements = 10;
+    /// The bracket order (solve only).
+    bracket_order order = bracket_order::linear;
 };
 
 } // namespace sectan

@@ -25,6 +25,7 @@ struct segment {
     T rounding;  ///< outward allowance for rounding in evaluating the closed form on this segment
     motion kind;
     int cell;    ///< index of the sub-interval in the partition
+    T quad = T(0); ///< Riccati order: the y^2 coefficient of the active quadratic (0: a line)
 };
 
 /// What happened at a switching time.

@@ -165,7 +165,7 @@ private:
     void eval_run(const segment<T>& s, bound b, const Eigen::ArrayBase<Derived>& ts, Eigen::Index i, Eigen::Index j,
                   Eigen::Array<T, Eigen::Dynamic, 1>& out) const {
         if constexpr (PiecewiseConstantForcing<F, T> && std::is_floating_point_v<T>) {
-            if (s.kind == motion::moving && j - i >= 4) {
+            if (s.kind == motion::moving && s.quad == T(0) && j - i >= 4) {
                 const T sg = b == bound::lower ? T(-1) : T(1);
                 const T a = s.slope;
                 const T g = T(forcing_.piece_value(s.t_start)) + sg * T(forcing_.band(s.t_start)) - s.intercept;

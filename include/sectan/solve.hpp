@@ -23,7 +23,7 @@ namespace detail {
 /// One solve on the engine of the given refinement (adaptive mode: cells for 0.9 width_tol / 4^k).
 template <class T, class R, class FM>
 solution<T, FM> solve_once(const R& r, const FM& f, T t0, T y0, T t_end, const options& o, int refinement) {
-    engine<T, R> eng = make_engine<T>(r, o, t_end - t0, refinement);
+    engine<T, R> eng = make_engine<T>(r, o, t_end - t0, refinement, riccati_order<T, R, FM>(o));
     const T f0 = T(f(t0));
     check_forcing_value(f0, t0);
     const int k0 = eng.start(y0, f0 - T(r.value(y0)));

@@ -4,6 +4,13 @@
 // only on [lo, hi] but on [lo - pad, hi + pad], and its intercept is rounded outward. A bound is
 // switched when it is pad/2 past an edge (hysteresis), so locating a crossing to within pad/4 is
 // always safe: near an edge both neighbouring cells' lines are valid.
+//
+// Riccati order (make_cell's `riccati`): a cell may also carry two parallel quadratics
+// q2 y^2 + q1 y + q_below <= R <= q2 y^2 + q1 y + q_above on the padded cell, from the quadratic
+// interpolating R at the padded ends and midpoint and the remainder |R'''| h^3 / 96
+// (|(y - y0)(y - y1)(y - y2)| <= h^3 / 16 on [y0, y2]). The cell uses them (q2 != 0) only where
+// they are tighter than its lines; line() then means the quadratic. A pure function of (lo, hi),
+// so the partition stays the same whatever order its cells are built in.
 #pragma once
 
 #include <sectan/lines.hpp>
@@ -13,6 +20,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <type_traits>
 
 namespace sectan::detail {
 
@@ -24,13 +32,20 @@ struct cell {
     T above;          // slope*y + above >= R(y) on [lo - pad_lo, hi + pad_hi]
     T below;          // slope*y + below <= R(y) there
     curvature kind;
+    T q2 = T(0), q1 = T(0), q_above = T(0), q_below = T(0), q_rate = T(0); // Riccati order; q2 == 0: lines only
 
     /// Intercept of the line that drives the given bound (the lower bound uses the line above R).
     [[nodiscard]] constexpr T intercept(bound b) const noexcept { return b == bound::lower ? above : below; }
-    [[nodiscard]] constexpr T line(bound b, T y) const noexcept { return slope * y + intercept(b); }
+    [[nodiscard]] constexpr T q_intercept(bound b) const noexcept { return b == bound::lower ? q_above : q_below; }
+    /// The bound's resistance model at y: the line, or the quadratic in a Riccati cell.
+    [[nodiscard]] constexpr T line(bound b, T y) const noexcept {
+        return q2 != T(0) ? (q2 * y + q1) * y + q_intercept(b) : slope * y + intercept(b);
+    }
     /// Asymptotic strip width (above - below) / slope; for a non-increasing R the width grows
-    /// instead, at the rate (above - below), measured over `horizon`.
+    /// instead, at the rate (above - below), measured over `horizon`. A Riccati cell: its
+    /// quadratics' gap over their smallest slope q_rate on the padded cell.
     [[nodiscard]] T strip(T horizon) const noexcept {
+        if (q2 != T(0)) return std::min((q_above - q_below) / q_rate, (q_above - q_below) * horizon);
         const T d = above - below;
         return slope > T(0) ? std::min(d / slope, d * horizon) : d * horizon;
     }
@@ -79,8 +94,39 @@ template <class T>
 
 /// `scale`: the problem's own size in y (e.g. |y0|), a floor for the padding, so cells that
 /// are tiny near 0 (steep R with l < 1) still get a padding the crossing search can resolve.
+/// The Riccati quadratics of cell c (see the file comment), kept only where finite, increasing
+/// on the padded cell and tighter than the lines; never on a cell at the end of the domain (its
+/// domain hold uses the lines).
 template <class T, class R>
-[[nodiscard]] cell<T> make_cell(const R& r, T lo, T hi, T domain_min, T scale_floor = T(0)) {
+void add_quadratics(const R& r, cell<T>& c) {
+    using std::abs;
+    if (c.pad_lo == T(0)) return;
+    const T y0 = c.padded_lo(), y2 = c.padded_hi(), y1 = y0 + (y2 - y0) / T(2);
+    const T m3 = third_derivative_bound_of<R, T>(r, y0, y2);
+    if (!is_finite(m3)) return;
+    const T r0 = T(r.value(y0)), r1 = T(r.value(y1)), r2 = T(r.value(y2));
+    const T d01 = (r1 - r0) / (y1 - y0), d12 = (r2 - r1) / (y2 - y1);
+    const T q2 = (d12 - d01) / (y2 - y0), q1 = d01 - q2 * (y0 + y1);
+    auto g = [&](T y, T ry) { return ry - (q2 * y + q1) * y; };
+    const T g0 = g(y0, r0), g1 = g(y1, r1), g2 = g(y2, r2);
+    const T err = rounding::quadratic<T> * std::max({abs(r0) + abs(q2) * y0 * y0 + abs(q1 * y0), abs(r1) + abs(q2) * y1 * y1 + abs(q1 * y1),
+                                                     abs(r2) + abs(q2) * y2 * y2 + abs(q1 * y2)});
+    // g = R - q2 y^2 - q1 y lies within its interpolant's spread around g(y1) (Lagrange basis
+    // <= 1 on [y0, y2], 1.25 for the rounded midpoint) plus the remainder |R'''| h^3 / 96.
+    const T h = y2 - y0;
+    const T half = err + T(1.25) * (abs(g0 - g1) + abs(g2 - g1) + T(4) * err) + m3 * h * h * h / T(96) * (T(1) + T(1) / T(64));
+    const T rate = std::min(T(2) * q2 * y0 + q1, T(2) * q2 * y2 + q1);
+    if (!is_finite(half) || !is_finite(q2) || !is_finite(q1) || q2 == T(0) || !(rate > T(0))) return;
+    if (!(c.slope > T(0)) || !(T(2) * half / rate < (c.above - c.below) / c.slope)) return;
+    c.q2 = q2;
+    c.q1 = q1;
+    c.q_above = g1 + half;
+    c.q_below = g1 - half;
+    c.q_rate = rate;
+}
+
+template <class T, class R>
+[[nodiscard]] cell<T> make_cell(const R& r, T lo, T hi, T domain_min, T scale_floor = T(0), bool riccati = false) {
     using std::abs;
     cell<T> c{};
     c.lo = lo;
@@ -140,6 +186,8 @@ template <class T, class R>
         }
         break;
     }
+    if constexpr (std::is_floating_point_v<T>)
+        if (riccati) add_quadratics(r, c);
     return c;
 }
 

@@ -6,7 +6,12 @@
 #include <sectan/concepts.hpp>
 #include <sectan/numeric/fma.hpp>
 #include <sectan/numeric/kernels.hpp>
+#include <sectan/numeric/riccati.hpp>
+#include <sectan/numeric/rounding.hpp>
 #include <sectan/segment.hpp>
+
+#include <cmath>
+#include <type_traits>
 
 namespace sectan::detail {
 
@@ -25,6 +30,16 @@ template <class T, class F>
     }
 }
 
+/// The Riccati flow y' = g - q1 y - q2 y^2 of a bound in a Riccati cell under constant forcing
+/// `force` (band `band`, sg = -1 lower, +1 upper): g = force + sg band - intercept, moved outward
+/// by [riccati-input] so the flow solved lies on the bound's side of the exact one.
+template <class T>
+[[nodiscard]] inline numeric::riccati_flow<T> riccati_flow_of(T q2, T q1, T intercept, T force, T band, T sg) noexcept {
+    using std::abs;
+    const T g = force + sg * band - intercept;
+    return numeric::riccati_flow<T>::make(q2, q1, g + sg * (numeric::rounding::riccati_input<T> * (abs(force) + abs(band) + abs(intercept))));
+}
+
 /// Value of a recorded segment at t (outward: lower bounds round down, upper bounds up).
 template <class T, class F>
 [[nodiscard]] inline T segment_value(const segment<T>& s, const F& f, bound side, T t) {
@@ -32,6 +47,12 @@ template <class T, class F>
     if (t == s.t_end) return s.y_end; // the same arithmetic, already done
     const T sg = side == bound::lower ? T(-1) : T(1);
     if (t == s.t_start) return s.y_start + sg * s.rounding; // exp(0) = 1, I0(0) = 0: exact
+    if constexpr (PiecewiseConstantForcing<F, T> && std::is_floating_point_v<T>) {
+        if (s.quad != T(0)) { // Riccati: s.rounding covers the whole segment (tracker::run_riccati)
+            const auto flow = riccati_flow_of(s.quad, s.slope, s.intercept, T(f.piece_value(s.t_start)), T(f.band(s.t_start)), sg);
+            return flow.value(s.y_start, flow.t_of(t - s.t_start).t) + sg * s.rounding;
+        }
+    }
     return closed_form(f, s.t_start, s.y_start, s.slope, sg * T(f.band(s.t_start)) - s.intercept, t) + sg * s.rounding;
 }
 

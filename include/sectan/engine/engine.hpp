@@ -14,6 +14,7 @@
 #include <sectan/options.hpp>
 
 #include <memory>
+#include <type_traits>
 #include <vector>
 
 namespace sectan::detail {
@@ -27,7 +28,8 @@ public:
     engine() = default;
     /// The partition options `o` ask for. default_horizon: the strip measure's time scale unless
     /// options.horizon is given; refinement k: adaptive cells sized for 0.9 width_tol / 4^k.
-    engine(const R& r, const options& o, T default_horizon, int refinement) : max_segments_(o.max_segments) {
+    /// riccati: cells add Riccati quadratics where tighter (solve with piecewise-constant forcing).
+    engine(const R& r, const options& o, T default_horizon, int refinement, bool riccati = false) : max_segments_(o.max_segments) {
         const T horizon = o.horizon ? T(*o.horizon) : default_horizon;
         if (o.edges.empty()) {
             tol_ = T(o.width_tol.value_or(1e-6));
@@ -39,6 +41,7 @@ public:
         }
         part_->max_cells = o.max_intervals;
         part_->pad_scale = T(100) * tol_; // the padding floor follows width_tol (adaptive mode only)
+        part_->riccati = riccati;
         if (o.anchor) anchor_ = T(*o.anchor);
     }
 
@@ -81,10 +84,20 @@ private:
 
 /// The engine for resistance r under options o, after checking both.
 template <class T, class R>
-[[nodiscard]] engine<T, R> make_engine(const R& r, const options& o, T default_horizon, int refinement = 0) {
+[[nodiscard]] engine<T, R> make_engine(const R& r, const options& o, T default_horizon, int refinement = 0, bool riccati = false) {
     validate_options(o);
     sectan::validate_model(r);
-    return engine<T, R>(r, o, default_horizon, refinement);
+    return engine<T, R>(r, o, default_horizon, refinement, riccati);
+}
+
+/// Whether solve runs the Riccati order: asked for, forcing constant on pieces, a rigorous R'''
+/// bound, and a built-in floating-point scalar (the closed form's rounding bound assumes one).
+template <class T, class R, class F>
+[[nodiscard]] bool riccati_order(const options& o) {
+    if constexpr (PiecewiseConstantForcing<F, T> && HasThirdDerivativeBound<R, T> && std::is_floating_point_v<T>)
+        return o.order != bracket_order::linear;
+    else
+        return false;
 }
 
 } // namespace sectan::detail

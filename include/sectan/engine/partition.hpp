@@ -11,6 +11,7 @@
 #include <cmath>
 #include <deque>
 #include <optional>
+#include <type_traits>
 #include <vector>
 
 namespace sectan::detail {
@@ -105,6 +106,9 @@ public:
     std::size_t max_cells = 1'000'000;
     /// Extra floor for the padding scale (solve sets 100 x width_tol, kept through refinements).
     T pad_scale = T(0);
+    /// Riccati bracket order: cells add quadratics where they are tighter (make_cell); the
+    /// strip then shrinks like h^3, so cells grow by cube roots. Set before start().
+    bool riccati = false;
 
 private:
     [[nodiscard]] bool adaptive() const noexcept { return edges_.empty(); }
@@ -126,7 +130,7 @@ private:
     [[nodiscard]] cell<T> make(T lo, T hi) const {
         if (!is_finite(lo) || !is_finite(hi) || !(lo < hi))
             throw blow_up_error(message("cannot build a sub-interval [", lo, ", ", hi, "]: the bounds left the representable range"));
-        return make_cell(r_, lo, hi, domain_min_, scale_);
+        return make_cell(r_, lo, hi, domain_min_, scale_, riccati);
     }
     [[nodiscard]] bool is_split(T y) const { return std::binary_search(splits_.begin(), splits_.end(), y); }
     [[nodiscard]] T split_above(T y) const {
@@ -194,7 +198,7 @@ private:
     [[nodiscard]] T width_at(T y) {
         using std::abs;
         T h = initial_width(y);
-        auto strip = [&](T lo, T hi) { return make_cell(r_, lo, hi, domain_min_, scale_).strip(horizon_); };
+        auto strip = [&](T lo, T hi) { return make_cell(r_, lo, hi, domain_min_, scale_, riccati).strip(horizon_); };
         auto lo_of = [&](T w) { return std::max(y - w / T(2), split_below(y)); };
         auto hi_of = [&](T w) { return std::min(y + w / T(2), split_above(y)); };
         for (int i = 0; i < 400 && strip(lo_of(h), hi_of(h)) > target_; ++i) h /= T(2);
@@ -211,8 +215,14 @@ private:
         auto far = [&](T h) { return dir > 0 ? std::min(from + h, limit) : std::max(from - h, limit); };
         auto strip = [&](T h) {
             const T e = far(h);
-            return dir > 0 ? make_cell(r_, from, e, domain_min_, scale_).strip(horizon_)
-                           : make_cell(r_, e, from, domain_min_, scale_).strip(horizon_);
+            return dir > 0 ? make_cell(r_, from, e, domain_min_, scale_, riccati).strip(horizon_)
+                           : make_cell(r_, e, from, domain_min_, scale_, riccati).strip(horizon_);
+        };
+        using std::cbrt;
+        auto root = [&](T x) { // the strip ~ h^3 (Riccati) or h^2
+            if constexpr (std::is_floating_point_v<T>)
+                if (riccati) return T(cbrt(x));
+            return T(sqrt(x));
         };
         T h = guess > T(0) ? guess : initial_width(from);
         // With R'' at hand the strip is ~ h^2 |R''| / (8 R'): start from that width.
@@ -224,14 +234,18 @@ private:
         T s = strip(h);
         int i = 0;
         for (; i < 400 && !(s <= target_); ++i) {
-            const T f = s > T(0) && is_finite(s) ? T(0.95) * sqrt(target_ / s) : T(0.5);
+            const T f = s > T(0) && is_finite(s) ? T(0.95) * root(target_ / s) : T(0.5);
             h *= std::max(T(0.25), std::min(f, T(0.9)));
             s = strip(h);
         }
         if (i == 400) throw curvature_error(message("no sub-interval next to y = ", from, " reaches the strip width ", target_));
+        // Riccati cells where R''' is 0 or tiny are exact up to rounding, which grows with the
+        // cell: no wider than twice the distance from 0, so the bracket stays at rounding level.
+        const T h_cap = riccati ? T(2) * std::max(abs_of(from), scale_) : infinity<T>;
         for (int j = 0; j < 60 && s < T(0.7) * target_ && far(h) != limit; ++j) {
-            const T f = s > T(0) ? std::min(T(4), T(0.95) * sqrt(target_ / s)) : T(4);
+            const T f = s > T(0) ? std::min(T(4), T(0.95) * root(target_ / s)) : T(4);
             const T h2 = h * f;
+            if (h2 > h_cap) break;
             const T s2 = strip(h2);
             if (!(s2 <= target_)) break;
             h = h2;

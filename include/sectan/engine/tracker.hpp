@@ -15,6 +15,7 @@
 #include <sectan/segment.hpp>
 
 #include <cmath>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -116,6 +117,12 @@ private:
 
     template <class F>
     void run_moving(const F& f, T t_w) {
+        if constexpr (PiecewiseConstantForcing<F, T> && std::is_floating_point_v<T>) {
+            if (part_->at(line_.cell).q2 != T(0)) {
+                run_riccati(f, t_w);
+                return;
+            }
+        }
         const cell<T>& c = part_->at(line_.cell);
         const T a = c.slope;
         const T shift = sgn() * T(f.band(t_)) - c.intercept(side_);
@@ -159,6 +166,88 @@ private:
         } else {
             enter(f, part_->down(line_.cell), -1);
         }
+    }
+
+    /// A Riccati cell under constant forcing: y' = g - q1 y - q2 y^2 is autonomous, so the bound
+    /// moves monotonically and meets the level ahead of it at most once, at a time known in
+    /// closed form (riccati_flow::time_to; bisection on the closed form if rounding puts that
+    /// time off the level). The segment's allowance covers every time inside it and is kept
+    /// below eta/8 (else the step is halved), so the exact flow stays in the padded cell.
+    template <class F>
+    void run_riccati(const F& f, T t_w) {
+        using std::abs;
+        const cell<T>& c = part_->at(line_.cell);
+        const T up = c.level_up(), dn = c.level_down(), eta = c.pad_hi;
+        const T t_s = t_, y_s = y_;
+        const T force = T(f.piece_value(t_s));
+        check_forcing_value(force, t_s);
+        const auto flow = riccati_flow_of(c.q2, c.q1, c.q_intercept(side_), force, T(f.band(t_s)), sgn());
+        const T v = flow.g - (c.q2 * y_s + c.q1) * y_s;
+        const int dir = v > T(0) ? +1 : (v < T(0) ? -1 : 0);
+        const T level = dir > 0 ? up : dn;
+        auto at = [&](T t) { return flow.value(y_s, flow.t_of(t - t_s).t); };
+        auto beyond = [&](T y) { return dir > 0 ? !(y < level) : !(y > level); };
+        if (dir != 0 && beyond(y_s)) { // on the level already: switch now
+            switch_cell(f, dir);
+            return;
+        }
+        T t_lim = std::min(t_w, t_s + flow.max_step());
+        for (int attempt = 0; attempt < 64; ++attempt, t_lim = t_s + (t_lim - t_s) / T(2)) {
+            T t_e = t_lim, y_e = at(t_e);
+            const bool found = dir != 0 && beyond(y_e);
+            if (found) {
+                const T tau = flow.time_to(y_s, level);
+                T t_c = t_s + tau;
+                if (!(t_c > t_s && t_c <= t_e)) t_c = t_e;
+                T y_c = at(t_c);
+                if (!(abs(y_c - level) <= eta / T(8))) {
+                    T a = t_s, b = t_e;
+                    bool met = false;
+                    for (int i = 0; i < 400 && !met; ++i) {
+                        const T m = a + (b - a) / T(2);
+                        if (!(m > a && m < b)) break;
+                        const T ym = at(m);
+                        if (abs(ym - level) <= eta / T(8)) {
+                            t_c = m;
+                            y_c = ym;
+                            met = true;
+                        } else {
+                            (beyond(ym) ? b : a) = m;
+                        }
+                    }
+                    if (!met)
+                        throw solver_error(message("cannot locate the time the ", side_ == bound::lower ? "lower" : "upper", " bound crosses y = ",
+                                                   level, " near t = ", b, " finely enough (it moves more than the cell padding ", eta,
+                                                   " within one rounding unit of t): use a wider scalar type or rescale time"));
+                }
+                t_e = t_c;
+                y_e = y_c;
+            }
+            const auto tt = flow.t_of(t_e - t_s);
+            const T rounding = flow.allowance(y_s, tt.t, tt.err, std::max(abs(y_s), abs(y_e)) + eta);
+            if (!(rounding <= eta / T(8))) continue;
+            const T y_end = y_e + sgn() * rounding;
+            if (!is_finite(y_end) || detail::abs_of(y_end) > T(1e250))
+                throw blow_up_error(message("the ", side_ == bound::lower ? "lower" : "upper", " bound reached y = ", y_end, " at t = ", t_e,
+                                            ": finite-time blow-up"));
+            t_ = t_e;
+            y_ = y_end;
+            segment<T> seg{t_s, t_e, y_s, y_, c.q1, c.q_intercept(side_), c.lo, c.hi, rounding, motion::moving, line_.cell};
+            seg.quad = c.q2;
+            push_segment(seg);
+            if (found) switch_cell(f, dir);
+            return;
+        }
+        throw solver_error(message("cannot bound the rounding of the Riccati closed form of the ", side_ == bound::lower ? "lower" : "upper",
+                                   " bound from t = ", t_s, " (y = ", y_s, ") within the cell padding ", eta));
+    }
+    /// After reaching a switching level in direction dir (never a floor cell: no quadratics there).
+    template <class F>
+    void switch_cell(const F& f, int dir) {
+        if (dir > 0)
+            enter(f, part_->up(line_.cell), +1);
+        else
+            enter(f, part_->down(line_.cell), -1);
     }
 
     /// Outward allowance for the rounding of the closed form on [t_s, t_e].
