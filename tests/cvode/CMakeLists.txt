@@ -14,6 +14,12 @@ sectan_add_test(test_cvode_containment SOURCES test_containment.cpp LIBRARIES se
 set_property(TEST test_cvode_containment PROPERTY ENVIRONMENT
     "SECTAN_CONTAINMENT_COUNT=${SECTAN_CONTAINMENT_COUNT}" "SECTAN_CONTAINMENT_SEED=${SECTAN_CONTAINMENT_SEED}")
 
+# The same campaign's piecewise-constant problems under bracket_order::riccati.
+sectan_add_test(test_cvode_containment_riccati SOURCES test_containment_riccati.cpp LIBRARIES sectan::cvode
+    LABELS cvode property TIMEOUT 900)
+set_property(TEST test_cvode_containment_riccati PROPERTY ENVIRONMENT
+    "SECTAN_CONTAINMENT_COUNT=${SECTAN_CONTAINMENT_COUNT}" "SECTAN_CONTAINMENT_SEED=${SECTAN_CONTAINMENT_SEED}")
+
 # Opt-in: 1,000,000 problems (ctest -L property-long after configuring with -DSECTAN_CONTAINMENT_LONG=ON).
 option(SECTAN_CONTAINMENT_LONG "Register the 1,000,000-problem containment campaign (label property-long)" OFF)
 if(SECTAN_CONTAINMENT_LONG)

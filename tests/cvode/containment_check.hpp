@@ -35,6 +35,7 @@ struct verdict {
     std::string detail;
     std::size_t checks = 0;
     double max_width = 0;  // widest bracket seen (to show what the check was against)
+    std::size_t quadratic_segments = 0;  // segments on Riccati quadratics (bracket_order::riccati)
 };
 
 /// An exact solution and a bound on the rounding error of evaluating it.
@@ -87,7 +88,8 @@ inline sectan::cvode::options reference_options() {
 }
 
 template <class R, class F>
-verdict check_with(const problem& p, const R& r, const F& f, sectan::cvode::solver& cv) {
+verdict check_with(const problem& p, const R& r, const F& f, sectan::cvode::solver& cv,
+                   sectan::bracket_order order = sectan::bracket_order::linear) {
     verdict v;
     std::vector<double> reference(p.times.size()), eps(p.times.size());
     if (p.closed_form_reference) {
@@ -108,6 +110,7 @@ verdict check_with(const problem& p, const R& r, const F& f, sectan::cvode::solv
         }
     }
     sectan::options o;
+    o.order = order;
     if (p.edges.empty())
         o.width_tol = p.width_tol;
     else
@@ -116,6 +119,8 @@ verdict check_with(const problem& p, const R& r, const F& f, sectan::cvode::solv
     out.precision(17);
     try {
         const auto sol = sectan::solve(r, f, p.t0, p.y0, p.t_end, o);
+        for (auto b : {sectan::bound::lower, sectan::bound::upper})
+            for (const auto& s : sol.segments(b)) v.quadratic_segments += s.quad != 0.0;
         for (std::size_t i = 0; i < p.times.size(); ++i) {
             const double t = p.times[i];
             const double lo = sol.lower(t), hi = sol.upper(t), y = reference[i];
@@ -170,9 +175,9 @@ inline std::string gist(const std::string& detail) {
 }
 
 /// Builds the problem's objects and checks it.
-inline verdict check(const problem& p, sectan::cvode::solver& cv) {
+inline verdict check(const problem& p, sectan::cvode::solver& cv, sectan::bracket_order order = sectan::bracket_order::linear) {
     return with_resistance(p.r, [&](const auto& r) {
-        return with_forcing(p.f, p.r, [&](const auto& f) { return check_with(p, r, f, cv); });
+        return with_forcing(p.f, p.r, [&](const auto& f) { return check_with(p, r, f, cv, order); });
     });
 }
 

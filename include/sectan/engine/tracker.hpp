@@ -115,9 +115,23 @@ public:
 private:
     [[nodiscard]] T sgn() const noexcept { return side_ == bound::lower ? T(-1) : T(1); }
 
+    /// The Riccati branch needs F constant on the piece: a piecewise-constant piece, or a view of
+    /// a model that is (localize's forcing_ref, e.g. of forcing::constant).
+    template <class F>
+    static constexpr bool constant_piece = PiecewiseConstantForcing<F, T> || requires(const F& f, T t) {
+        { f.f->piece_value(t) } -> std::convertible_to<T>;
+    };
+    template <class F>
+    [[nodiscard]] static T piece_value_of(const F& f, T t) {
+        if constexpr (PiecewiseConstantForcing<F, T>)
+            return T(f.piece_value(t));
+        else
+            return T(f.f->piece_value(t));
+    }
+
     template <class F>
     void run_moving(const F& f, T t_w) {
-        if constexpr (PiecewiseConstantForcing<F, T> && std::is_floating_point_v<T>) {
+        if constexpr (constant_piece<F> && std::is_floating_point_v<T>) {
             if (part_->at(line_.cell).q2 != T(0)) {
                 run_riccati(f, t_w);
                 return;
@@ -179,7 +193,7 @@ private:
         const cell<T>& c = part_->at(line_.cell);
         const T up = c.level_up(), dn = c.level_down(), eta = c.pad_hi;
         const T t_s = t_, y_s = y_;
-        const T force = T(f.piece_value(t_s));
+        const T force = piece_value_of(f, t_s);
         check_forcing_value(force, t_s);
         const auto flow = riccati_flow_of(c.q2, c.q1, c.q_intercept(side_), force, T(f.band(t_s)), sgn());
         const T v = flow.g - (c.q2 * y_s + c.q1) * y_s;

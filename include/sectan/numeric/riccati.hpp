@@ -92,20 +92,33 @@ struct riccati_flow {
     }
 
     /// A bound on |computed value - exact flow| for every step up to the one whose T is `tt`
-    /// (error `dt`, from t_of): N, Dn and their errors are non-decreasing in T, |y| is at most
-    /// y_abs on the whole step (the flow is monotone: the larger of |y_s| and |y_end| plus its
-    /// allowance), and Dn >= 1 when Q >= 0, else Dn is smallest at the end. +inf when Dn cannot
-    /// be bounded away from 0 (the caller shortens the step).
+    /// (error `dt`, from t_of), |y| <= y_abs on the whole step (the flow is monotone: the larger
+    /// of |y_s| and |y_end|, plus its allowance). The quotient errs by (dN/Dn + |y| dDn/Dn) /
+    /// (1 - dDn/Dn) plus one rounding; each relative term is non-decreasing in T: for Q >= 0
+    /// through S = T / (1 + T Q) (Dn >= 1), for Q < 0 over Dn's smallest value, at the end. An
+    /// earlier time's T~ is below T(end) + its error, and dT/T is at most 1.5 times its end
+    /// value (t_of: 32 u, 2.4 rho, or tau^2 disc_err / (4 f) with f >= tanh(1) / 1 there).
+    /// +inf when Dn cannot be bounded away from 0 (the caller shortens the step).
     [[nodiscard]] T allowance(T y_s, T tt, T dt, T y_abs) const noexcept {
         using std::abs;
         const T p = g - (a / T(2)) * y_s, q = c * y_s + a / T(2);
-        const T t_sup = tt + T(2) * dt, dt_sup = dt * T(3); // T~ of an earlier time is below T(end) + its error
         const T k = rounding::riccati_terms<T>;
-        const T dn_err = k * (abs(y_s) + t_sup * (abs(g) + abs(a * y_s) / T(2))) + dt_sup * abs(p);
-        const T dd_err = k * (T(1) + t_sup * (abs(c * y_s) + abs(a) / T(2))) + dt_sup * abs(q);
-        const T dn_min = q >= T(0) ? T(1) : T(1) + t_sup * q;
-        if (!(dn_min > T(2) * dd_err)) return infinity<T>;
-        return (dn_err + y_abs * dd_err) / (dn_min - dd_err) + k * y_abs + T(4) * std::numeric_limits<T>::min();
+        const T t_sup = tt + T(2) * dt;
+        const T r_t = tt > T(0) ? T(1.5) * dt / tt : T(0);
+        const T n_terms = abs(g) + abs(a * y_s) / T(2), d_terms = abs(c * y_s) + abs(a) / T(2);
+        T rel_n, rel_d; // dN / Dn, dDn / Dn
+        if (q >= T(0)) {
+            const T s = t_sup / (T(1) + t_sup * q);
+            rel_n = k * (abs(y_s) + s * n_terms) + r_t * s * abs(p);
+            rel_d = k * (T(1) + s * d_terms) + r_t * s * q;
+        } else {
+            const T dn_min = T(1) + t_sup * q;
+            if (!(dn_min > T(0))) return infinity<T>;
+            rel_n = (k * (abs(y_s) + t_sup * n_terms) + r_t * t_sup * abs(p)) / dn_min;
+            rel_d = (k * (T(1) + t_sup * d_terms) + r_t * t_sup * abs(q)) / dn_min;
+        }
+        if (!(rel_d < T(0.5))) return infinity<T>;
+        return (rel_n + y_abs * rel_d) / (T(1) - rel_d) + k * y_abs + T(4) * std::numeric_limits<T>::min();
     }
 
     /// The time the flow from y_s reaches `level`, to working accuracy; +inf when it never does
