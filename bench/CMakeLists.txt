@@ -15,6 +15,7 @@ set(SECTAN_BENCH_SOURCES
     evaluation.cpp
     scaling.cpp
     bench_stepper.cpp
+    riccati.cpp
 )
 
 if(TARGET sectan::cvode)

@@ -190,6 +190,20 @@ private:
                 return;
             }
         }
+        if constexpr (PiecewiseConstantForcing<F, T> && std::is_floating_point_v<T>) {
+            if (s.kind == motion::moving && s.quad != T(0)) { // Riccati: segment_value with the flow built once
+                const T sg = b == bound::lower ? T(-1) : T(1);
+                const auto flow = detail::riccati_flow_of(s.quad, s.slope, s.intercept, T(forcing_.piece_value(s.t_start)),
+                                                          T(forcing_.band(s.t_start)), sg);
+                for (Eigen::Index m = i; m < j; ++m) {
+                    const T t = T(ts(m));
+                    out(m) = t == s.t_end     ? s.y_end
+                             : t == s.t_start ? s.y_start + sg * s.rounding
+                                              : flow.value(s.y_start, flow.t_of(t - s.t_start).t) + sg * s.rounding;
+                }
+                return;
+            }
+        }
         for (Eigen::Index m = i; m < j; ++m) out(m) = detail::segment_value(s, forcing_, b, T(ts(m)));
     }
 

@@ -7,6 +7,8 @@
 #include <sectan/sectan.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <exception>
 #include <limits>
 #include <optional>
@@ -152,6 +154,13 @@ verdict check_with(const problem& p, const R& r, const F& f, sectan::cvode::solv
     }
     v.detail = out.str();
     return v;
+}
+
+/// An unsigned setting from the environment (SECTAN_CONTAINMENT_*), or `fallback`.
+inline std::uint64_t env_or(const char* name, std::uint64_t fallback) {
+    const char* v = std::getenv(name);
+    if (v == nullptr || *v == '\0') return fallback;
+    return std::strtoull(v, nullptr, 10);
 }
 
 /// The first line of a failure's detail with the numbers taken out, to group failures by cause.

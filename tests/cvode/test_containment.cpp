@@ -17,15 +17,7 @@
 #include <map>
 #include <string>
 
-namespace {
-
-std::uint64_t env_or(const char* name, std::uint64_t fallback) {
-    const char* v = std::getenv(name);
-    if (v == nullptr || *v == '\0') return fallback;
-    return std::strtoull(v, nullptr, 10);
-}
-
-} // namespace
+using containment::env_or;
 
 TEST_CASE("containment campaign: the CVODE reference lies inside every bracket", "[cvode][property]") {
     const std::uint64_t seed = env_or("SECTAN_CONTAINMENT_SEED", 20261214);

@@ -12,12 +12,7 @@
 #include <map>
 #include <string>
 
-namespace {
-std::uint64_t env_or(const char* name, std::uint64_t fallback) {
-    const char* v = std::getenv(name);
-    return v == nullptr || *v == '\0' ? fallback : std::strtoull(v, nullptr, 10);
-}
-} // namespace
+using containment::env_or;
 
 TEST_CASE("containment campaign, Riccati order: the reference lies inside every bracket", "[cvode][property]") {
     const std::uint64_t seed = env_or("SECTAN_CONTAINMENT_SEED", 20261214);

@@ -197,18 +197,20 @@ private:
         check_forcing_value(force, t_s);
         const auto flow = riccati_flow_of(c.q2, c.q1, c.q_intercept(side_), force, T(f.band(t_s)), sgn());
         const T v = flow.g - (c.q2 * y_s + c.q1) * y_s;
-        const int dir = v > T(0) ? +1 : (v < T(0) ? -1 : 0);
-        const T level = dir > 0 ? up : dn;
-        auto at = [&](T t) { return flow.value(y_s, flow.t_of(t - t_s).t); };
-        auto beyond = [&](T y) { return dir > 0 ? !(y < level) : !(y > level); };
-        if (dir != 0 && beyond(y_s)) { // on the level already: switch now
-            switch_cell(f, dir);
+        if ((v > T(0) && !(y_s < up)) || (v < T(0) && !(y_s > dn))) { // on the level already: switch now
+            switch_cell(f, v > T(0) ? +1 : -1);
             return;
         }
+        auto at = [&](T t) { return flow.value(y_s, flow.t_of(t - t_s).t); };
         T t_lim = std::min(t_w, t_s + flow.max_step());
         for (int attempt = 0; attempt < 64; ++attempt, t_lim = t_s + (t_lim - t_s) / T(2)) {
             T t_e = t_lim, y_e = at(t_e);
-            const bool found = dir != 0 && beyond(y_e);
+            // The direction from the end value: the flow is monotone, so it left through the
+            // level it ended beyond, or stayed strictly between both.
+            const int dir = !(y_e < up) ? +1 : (!(y_e > dn) ? -1 : 0);
+            const bool found = dir != 0;
+            const T level = dir > 0 ? up : dn;
+            auto beyond = [&](T y) { return dir > 0 ? !(y < level) : !(y > level); };
             if (found) {
                 const T tau = flow.time_to(y_s, level);
                 T t_c = t_s + tau;
@@ -227,6 +229,16 @@ private:
                             met = true;
                         } else {
                             (beyond(ym) ? b : a) = m;
+                        }
+                    }
+                    // Bisected to adjacent times with the level between their values: either
+                    // within 3 eta/8 of it lies in both cells' padding (with the allowance <= eta/8).
+                    for (const T t_end : {a, b}) {
+                        const T y_end = at(t_end);
+                        if (!met && abs(y_end - level) <= T(3) * eta / T(8)) {
+                            t_c = t_end;
+                            y_c = y_end;
+                            met = true;
                         }
                     }
                     if (!met)

@@ -38,6 +38,7 @@ template <class T>
 struct riccati_flow {
     T c, a, g;    // y' = g - a y - c y^2
     T disc, disc_err; // D = a^2 + 4 c g as computed, and a bound on |computed - exact|
+    T half_root;  // sqrt(|D|) / 2
 
     [[nodiscard]] static riccati_flow make(T c, T a, T g) noexcept {
         using std::abs;
@@ -48,25 +49,24 @@ struct riccati_flow {
         const T d = (p1 + p2) + (e1 + e2);
         const T err = rounding::riccati_disc<T> * (abs(d) + unit_roundoff<T> * (abs(p1) + abs(p2))) +
                       T(4) * std::numeric_limits<T>::min();
-        return {c, a, g, d, err};
+        using std::sqrt;
+        return {c, a, g, d, err, sqrt(abs(d)) / T(2)};
     }
 
     /// The longest step the error bound covers: omega tau <= 0.8 on the tan branch (D < 0).
     [[nodiscard]] T max_step() const noexcept {
-        using std::sqrt;
-        return disc < T(0) ? T(1.6) / sqrt(-disc) : infinity<T>;
+        return disc < T(0) ? T(0.8) / half_root : infinity<T>;
     }
 
     /// T(tau) = tau f(D tau^2 / 4) and its error bound (+inf beyond max_step()).
     [[nodiscard]] riccati_t<T> t_of(T tau) const noexcept {
         using std::abs;
-        using std::sqrt;
         using std::tan;
         using std::tanh;
         if (tau == T(0)) return {T(0), T(0)};
         T t = tau;
         if (disc != T(0)) {
-            const T s = sqrt(abs(disc)) * (tau / T(2));
+            const T s = half_root * tau;
             if (disc < T(0) && !(s <= T(0.8))) return {t, infinity<T>};
             if (s != T(0)) t = tau * ((disc > T(0) ? tanh(s) : tan(s)) / s);
         }
@@ -127,12 +127,11 @@ struct riccati_flow {
         using std::abs;
         using std::atan;
         using std::atanh;
-        using std::sqrt;
         const T p = g - (a / T(2)) * y_s, q = c * y_s + a / T(2);
         const T ts = (level - y_s) / (p - level * q);
         if (!(ts > T(0)) || !is_finite(ts)) return infinity<T>;
         if (disc == T(0)) return ts;
-        const T z = sqrt(abs(disc)) / T(2) * ts;
+        const T z = half_root * ts;
         if (disc > T(0)) {
             if (!(z < T(1))) return infinity<T>;
             return z == T(0) ? ts : ts * (atanh(z) / z);
