@@ -14,7 +14,7 @@ enum class bracket_order {
     riccati,  ///< quadratics where tighter (strip ~ h^3), solved in closed form: for
               ///< piecewise-constant forcing and a resistance with third_derivative_bound();
               ///< otherwise the linear order
-    automatic ///< riccati where it applies and width_tol < 1e-4 (adaptive mode), else linear
+    automatic ///< riccati where it applies and width_tol <= 1e-4 (adaptive mode), else linear
 };
 
 /// How to partition y. Set width_tol (adaptive) or edges (explicit), not both; neither means

@@ -92,8 +92,6 @@ template <class T>
     return {e, i0, k(bound::lower, T(-1)), k(bound::upper, T(1)), c.level_up(), c.level_down(), lo, c.padded_hi()};
 }
 
-/// `scale`: the problem's own size in y (e.g. |y0|), a floor for the padding, so cells that
-/// are tiny near 0 (steep R with l < 1) still get a padding the crossing search can resolve.
 /// The Riccati quadratics of cell c (see the file comment), kept only where finite, increasing
 /// on the padded cell and tighter than the lines; never on a cell at the end of the domain (its
 /// domain hold uses the lines).
@@ -125,6 +123,8 @@ void add_quadratics(const R& r, cell<T>& c) {
     c.q_rate = rate;
 }
 
+/// `scale`: the problem's own size in y (e.g. |y0|), a floor for the padding, so cells that
+/// are tiny near 0 (steep R with l < 1) still get a padding the crossing search can resolve.
 template <class T, class R>
 [[nodiscard]] cell<T> make_cell(const R& r, T lo, T hi, T domain_min, T scale_floor = T(0), bool riccati = false) {
     using std::abs;

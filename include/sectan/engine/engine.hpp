@@ -92,13 +92,13 @@ template <class T, class R>
 
 /// Whether solve runs the Riccati order: asked for, forcing constant on pieces, a rigorous R'''
 /// bound, and a built-in floating-point scalar (the closed form's rounding bound assumes one).
-/// `automatic` takes it for width_tol < 1e-4 (bench/riccati.cpp: below that it is faster on
+/// `automatic` takes it for width_tol <= 1e-4 (bench/riccati.cpp: there it is faster on
 /// the ship run, above it the 3600 outputs' tanh cost more than the segments it saves).
 template <class T, class R, class F>
 [[nodiscard]] bool riccati_order(const options& o) {
     if constexpr (PiecewiseConstantForcing<F, T> && HasThirdDerivativeBound<R, T> && std::is_floating_point_v<T>)
         return o.order == bracket_order::riccati ||
-               (o.order == bracket_order::automatic && o.edges.empty() && o.width_tol.value_or(1e-6) < 1e-4);
+               (o.order == bracket_order::automatic && o.edges.empty() && o.width_tol.value_or(1e-6) <= 1e-4);
     else
         return false;
 }
