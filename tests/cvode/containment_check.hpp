@@ -163,6 +163,16 @@ inline std::uint64_t env_or(const char* name, std::uint64_t fallback) {
     return std::strtoull(v, nullptr, 10);
 }
 
+/// A campaign's settings from the environment (docs/containment.md, "Commands").
+struct settings {
+    std::uint64_t seed, first, count, max_reports, progress;
+};
+inline settings settings_from_env() {
+    return {env_or("SECTAN_CONTAINMENT_SEED", 20261214), env_or("SECTAN_CONTAINMENT_FIRST", 0),
+            env_or("SECTAN_CONTAINMENT_COUNT", 10000), env_or("SECTAN_CONTAINMENT_REPORTS", 10),
+            env_or("SECTAN_CONTAINMENT_PROGRESS", 0)};
+}
+
 /// The first line of a failure's detail with the numbers taken out, to group failures by cause.
 inline std::string gist(const std::string& detail) {
     std::string line = detail.substr(0, detail.find('\n')), out;

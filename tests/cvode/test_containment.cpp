@@ -17,14 +17,8 @@
 #include <map>
 #include <string>
 
-using containment::env_or;
-
 TEST_CASE("containment campaign: the CVODE reference lies inside every bracket", "[cvode][property]") {
-    const std::uint64_t seed = env_or("SECTAN_CONTAINMENT_SEED", 20261214);
-    const std::uint64_t first = env_or("SECTAN_CONTAINMENT_FIRST", 0);
-    const std::uint64_t count = env_or("SECTAN_CONTAINMENT_COUNT", 10000);
-    const std::uint64_t max_reports = env_or("SECTAN_CONTAINMENT_REPORTS", 10);
-    const std::uint64_t progress = env_or("SECTAN_CONTAINMENT_PROGRESS", 0);  // print a line every N problems
+    const auto [seed, first, count, max_reports, progress] = containment::settings_from_env();  // progress: a line every N problems
 
     sectan::cvode::solver cv;  // reused: CVodeReInit between problems
     std::map<std::string, std::uint64_t> families;

@@ -12,13 +12,9 @@
 #include <map>
 #include <string>
 
-using containment::env_or;
-
 TEST_CASE("containment campaign, Riccati order: the reference lies inside every bracket", "[cvode][property]") {
-    const std::uint64_t seed = env_or("SECTAN_CONTAINMENT_SEED", 20261214);
-    const std::uint64_t first = env_or("SECTAN_CONTAINMENT_FIRST", 0);
-    const std::uint64_t count = env_or("SECTAN_CONTAINMENT_COUNT", 10000);
-    const std::uint64_t max_reports = env_or("SECTAN_CONTAINMENT_REPORTS", 10);
+    const auto [seed, first, count, max_reports, progress] = containment::settings_from_env();
+    (void)progress;
     sectan::cvode::solver cv;
     std::map<containment::status, std::uint64_t> outcomes;
     std::map<std::string, std::uint64_t> kinds;
