@@ -10,7 +10,9 @@
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
+#include <iostream>
 #include <limits>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -171,6 +173,12 @@ inline settings settings_from_env() {
     return {env_or("SECTAN_CONTAINMENT_SEED", 20261214), env_or("SECTAN_CONTAINMENT_FIRST", 0),
             env_or("SECTAN_CONTAINMENT_COUNT", 10000), env_or("SECTAN_CONTAINMENT_REPORTS", 10),
             env_or("SECTAN_CONTAINMENT_PROGRESS", 0)};
+}
+
+/// Prints a campaign's outcomes and its failures grouped by message.
+inline void print_tally(const std::map<status, std::uint64_t>& outcomes, const std::map<std::string, std::uint64_t>& kinds) {
+    for (const auto& [s, n] : outcomes) std::cout << "  " << name(s) << ": " << n << '\n';
+    for (const auto& [k, n] : kinds) std::cout << "  " << n << " x " << k << '\n';
 }
 
 /// The first line of a failure's detail with the numbers taken out, to group failures by cause.

@@ -62,8 +62,7 @@ TEST_CASE("containment campaign: the CVODE reference lies inside every bracket",
     std::cout << "containment: seed " << seed << ", problems [" << first << ", " << first + count << "), " << checks
               << " output checks, " << total_time << " s (slowest: problem " << slowest_index << ", " << slowest << " s)\n";
     for (const auto& [family, n] : families) std::cout << "  " << family << ": " << n << '\n';
-    for (const auto& [s, n] : outcomes) std::cout << "  " << containment::name(s) << ": " << n << '\n';
-    for (const auto& [k, n] : kinds) std::cout << "  " << n << " x " << k << '\n';
+    containment::print_tally(outcomes, kinds);
 
     CHECK(outcomes[containment::status::violation] == 0);
     // Every problem is valid: a refusal (a clear sectan::error, never a wrong bracket) is a bug

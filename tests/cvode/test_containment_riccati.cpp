@@ -37,8 +37,7 @@ TEST_CASE("containment campaign, Riccati order: the reference lies inside every 
     std::cout << "containment (riccati): seed " << seed << ", problems [" << first << ", " << first + count << "): " << problems
               << " with piecewise-constant forcing, " << with_quadratics << " of them on quadratics (" << quadratic_segments
               << " segments), " << checks << " output checks\n";
-    for (const auto& [s, n] : outcomes) std::cout << "  " << containment::name(s) << ": " << n << '\n';
-    for (const auto& [k, n] : kinds) std::cout << "  " << n << " x " << k << '\n';
+    containment::print_tally(outcomes, kinds);
     CHECK(outcomes[containment::status::violation] == 0);
     CHECK(outcomes[containment::status::engine_error] == 0);
     CHECK(outcomes[containment::status::reference_error] == 0);
