@@ -6,8 +6,11 @@ sectan_add_test(test_core_example1 SOURCES test_example1.cpp LABELS core)
 sectan_add_test(test_core_engine SOURCES test_engine.cpp LABELS core)
 sectan_add_test(test_core_forcing SOURCES test_forcing.cpp LABELS core)
 sectan_add_test(test_core_errors SOURCES test_errors.cpp LABELS core)
-# The Riccati order; its flow is checked against quad precision (GCC's libquadmath).
-sectan_add_test(test_core_riccati SOURCES test_riccati.cpp LIBRARIES quadmath LABELS core)
+# The Riccati order; its flow is checked against quad precision (GCC's libquadmath, part of
+# build-essential on Debian).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    sectan_add_test(test_core_riccati SOURCES test_riccati.cpp LIBRARIES quadmath LABELS core)
+endif()
 sectan_add_test(test_core_local_models SOURCES test_local_models.cpp LABELS core)
 sectan_add_test(test_core_property SOURCES test_property.cpp LABELS core property TIMEOUT 600)
 # Autodiff scalars through solve and stepper (ceres::Jet, header-only use of Ceres).
