@@ -17,6 +17,7 @@ set(SECTAN_BENCH_SOURCES
     scaling.cpp
     bench_stepper.cpp
     bench_mixed.cpp
+    riccati.cpp
 )
 
 if(TARGET sectan::cvode)

@@ -211,7 +211,7 @@ private:
     void eval_run(const segment<T>& s, bound b, const Eigen::ArrayBase<Derived>& ts, Eigen::Index i, Eigen::Index j,
                   Eigen::Array<T, Eigen::Dynamic, 1>& out) const {
         if constexpr (PiecewiseConstantForcing<F, T> && std::is_floating_point_v<T>) {
-            if (s.kind == motion::moving && j - i >= 4) {
+            if (s.kind == motion::moving && s.quad == T(0) && j - i >= 4) {
                 const T sg = b == bound::lower ? T(-1) : T(1);
                 const T a = s.slope;
                 const T g = T(forcing_.piece_value(s.t_start)) + sg * T(forcing_.band(s.t_start)) - s.intercept;
@@ -232,6 +232,20 @@ private:
                         const T i0 = zm == T(0) ? t - s.t_start : ((zm < T(-0.5) || zm > T(0.5)) ? (T(1) - e(m)) / a : -em1(m) / a);
                         out(c0 + m) = t == s.t_end ? s.y_end : s.y_start * e(m) + g * i0 + sg * s.rounding;
                     }
+                }
+                return;
+            }
+        }
+        if constexpr (PiecewiseConstantForcing<F, T> && std::is_floating_point_v<T>) {
+            if (s.kind == motion::moving && s.quad != T(0)) { // Riccati: segment_value with the flow built once
+                const T sg = b == bound::lower ? T(-1) : T(1);
+                const auto flow = detail::riccati_flow_of(s.quad, s.slope, s.intercept, T(forcing_.piece_value(s.t_start)),
+                                                          T(forcing_.band(s.t_start)), sg);
+                for (Eigen::Index m = i; m < j; ++m) {
+                    const T t = T(ts(m));
+                    out(m) = t == s.t_end     ? s.y_end
+                             : t == s.t_start ? s.y_start + sg * s.rounding
+                                              : flow.value(s.y_start, flow.t_of(t - s.t_start).t) + sg * s.rounding;
                 }
                 return;
             }

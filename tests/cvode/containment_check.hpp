@@ -7,8 +7,12 @@
 #include <sectan/sectan.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <exception>
+#include <iostream>
 #include <limits>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -35,6 +39,7 @@ struct verdict {
     std::string detail;
     std::size_t checks = 0;
     double max_width = 0;  // widest bracket seen (to show what the check was against)
+    std::size_t quadratic_segments = 0;  // segments on Riccati quadratics (bracket_order::riccati)
 };
 
 /// An exact solution and a bound on the rounding error of evaluating it.
@@ -87,7 +92,8 @@ inline sectan::cvode::options reference_options() {
 }
 
 template <class R, class F>
-verdict check_with(const problem& p, const R& r, const F& f, sectan::cvode::solver& cv) {
+verdict check_with(const problem& p, const R& r, const F& f, sectan::cvode::solver& cv,
+                   sectan::bracket_order order = sectan::bracket_order::linear) {
     verdict v;
     std::vector<double> reference(p.times.size()), eps(p.times.size());
     if (p.closed_form_reference) {
@@ -108,6 +114,7 @@ verdict check_with(const problem& p, const R& r, const F& f, sectan::cvode::solv
         }
     }
     sectan::options o;
+    o.order = order;
     if (p.edges.empty())
         o.width_tol = p.width_tol;
     else
@@ -116,6 +123,8 @@ verdict check_with(const problem& p, const R& r, const F& f, sectan::cvode::solv
     out.precision(17);
     try {
         const auto sol = sectan::solve(r, f, p.t0, p.y0, p.t_end, o);
+        for (auto b : {sectan::bound::lower, sectan::bound::upper})
+            for (const auto& s : sol.segments(b)) v.quadratic_segments += s.quad != 0.0;
         for (std::size_t i = 0; i < p.times.size(); ++i) {
             const double t = p.times[i];
             const double lo = sol.lower(t), hi = sol.upper(t), y = reference[i];
@@ -149,6 +158,29 @@ verdict check_with(const problem& p, const R& r, const F& f, sectan::cvode::solv
     return v;
 }
 
+/// An unsigned setting from the environment (SECTAN_CONTAINMENT_*), or `fallback`.
+inline std::uint64_t env_or(const char* name, std::uint64_t fallback) {
+    const char* v = std::getenv(name);
+    if (v == nullptr || *v == '\0') return fallback;
+    return std::strtoull(v, nullptr, 10);
+}
+
+/// A campaign's settings from the environment (docs/containment.md, "Commands").
+struct settings {
+    std::uint64_t seed, first, count, max_reports, progress;
+};
+inline settings settings_from_env() {
+    return {env_or("SECTAN_CONTAINMENT_SEED", 20261214), env_or("SECTAN_CONTAINMENT_FIRST", 0),
+            env_or("SECTAN_CONTAINMENT_COUNT", 10000), env_or("SECTAN_CONTAINMENT_REPORTS", 10),
+            env_or("SECTAN_CONTAINMENT_PROGRESS", 0)};
+}
+
+/// Prints a campaign's outcomes and its failures grouped by message.
+inline void print_tally(const std::map<status, std::uint64_t>& outcomes, const std::map<std::string, std::uint64_t>& kinds) {
+    for (const auto& [s, n] : outcomes) std::cout << "  " << name(s) << ": " << n << '\n';
+    for (const auto& [k, n] : kinds) std::cout << "  " << n << " x " << k << '\n';
+}
+
 /// The first line of a failure's detail with the numbers taken out, to group failures by cause.
 inline std::string gist(const std::string& detail) {
     std::string line = detail.substr(0, detail.find('\n')), out;
@@ -170,9 +202,9 @@ inline std::string gist(const std::string& detail) {
 }
 
 /// Builds the problem's objects and checks it.
-inline verdict check(const problem& p, sectan::cvode::solver& cv) {
+inline verdict check(const problem& p, sectan::cvode::solver& cv, sectan::bracket_order order = sectan::bracket_order::linear) {
     return with_resistance(p.r, [&](const auto& r) {
-        return with_forcing(p.f, p.r, [&](const auto& f) { return check_with(p, r, f, cv); });
+        return with_forcing(p.f, p.r, [&](const auto& f) { return check_with(p, r, f, cv, order); });
     });
 }
 

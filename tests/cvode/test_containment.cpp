@@ -17,22 +17,8 @@
 #include <map>
 #include <string>
 
-namespace {
-
-std::uint64_t env_or(const char* name, std::uint64_t fallback) {
-    const char* v = std::getenv(name);
-    if (v == nullptr || *v == '\0') return fallback;
-    return std::strtoull(v, nullptr, 10);
-}
-
-} // namespace
-
 TEST_CASE("containment campaign: the CVODE reference lies inside every bracket", "[cvode][property]") {
-    const std::uint64_t seed = env_or("SECTAN_CONTAINMENT_SEED", 20261214);
-    const std::uint64_t first = env_or("SECTAN_CONTAINMENT_FIRST", 0);
-    const std::uint64_t count = env_or("SECTAN_CONTAINMENT_COUNT", 10000);
-    const std::uint64_t max_reports = env_or("SECTAN_CONTAINMENT_REPORTS", 10);
-    const std::uint64_t progress = env_or("SECTAN_CONTAINMENT_PROGRESS", 0);  // print a line every N problems
+    const auto [seed, first, count, max_reports, progress] = containment::settings_from_env();  // progress: a line every N problems
 
     sectan::cvode::solver cv;  // reused: CVodeReInit between problems
     std::map<std::string, std::uint64_t> families;
@@ -76,8 +62,7 @@ TEST_CASE("containment campaign: the CVODE reference lies inside every bracket",
     std::cout << "containment: seed " << seed << ", problems [" << first << ", " << first + count << "), " << checks
               << " output checks, " << total_time << " s (slowest: problem " << slowest_index << ", " << slowest << " s)\n";
     for (const auto& [family, n] : families) std::cout << "  " << family << ": " << n << '\n';
-    for (const auto& [s, n] : outcomes) std::cout << "  " << containment::name(s) << ": " << n << '\n';
-    for (const auto& [k, n] : kinds) std::cout << "  " << n << " x " << k << '\n';
+    containment::print_tally(outcomes, kinds);
 
     CHECK(outcomes[containment::status::violation] == 0);
     // Every problem is valid: a refusal (a clear sectan::error, never a wrong bracket) is a bug
