@@ -29,6 +29,7 @@ from ._core import (
     Solution,
     SolverError,
     StepStatus,
+    BracketOrder,
     Stepper,
     StepperCheckpoint,
     TakagiSugeno,
@@ -53,5 +54,5 @@ def has_diagnosis() -> bool:
 __all__ = [
     "BlowUpError", "CurvatureError", "DomainError", "Error", "Fleet", "FleetLayout", "ForcingError",
     "InputError", "InvalidArgument", "Options", "PowerLaw", "PowerSum", "SignedPowerLaw", "Solution",
-    "SolverError", "StepStatus", "Stepper", "StepperCheckpoint", "TakagiSugeno", "forcing", "has_diagnosis", "solve",
+    "SolverError", "StepStatus", "BracketOrder", "Stepper", "StepperCheckpoint", "TakagiSugeno", "forcing", "has_diagnosis", "solve",
 ]

@@ -45,12 +45,26 @@ class InputError(RuntimeError):
     Malformed input data; the message names file, line and column (sectan::input_error)
     """
 
+class BracketOrder(enum.Enum):
+    """Options.order: the bounds' shape on a cell"""
+
+    linear = 0
+    """secant/tangent lines (strip ~ h^2 in the cell width h)"""
+
+    riccati = 1
+    """
+    quadratics where tighter (strip ~ h^3) for piecewise-constant forcing and a resistance with an R''' bound; else lines
+    """
+
+    automatic = 2
+    """riccati where it applies and width_tol <= 1e-4, else linear"""
+
 class Options:
     """
     How to partition y: width_tol (adaptive) or edges (explicit), not both; neither means width_tol = 1e-6. Safety limits turn a blow-up or endless switching into an error.
     """
 
-    def __init__(self, *, width_tol: float | None = None, edges: Sequence[float] = [], anchor: float | None = None, horizon: float | None = None, forcing_tol: float = 0.0, max_intervals: int = 1000000, max_segments: int = 50000000, max_refinements: int = 10) -> None: ...
+    def __init__(self, *, width_tol: float | None = None, edges: Sequence[float] = [], anchor: float | None = None, horizon: float | None = None, forcing_tol: float = 0.0, max_intervals: int = 1000000, max_segments: int = 50000000, max_refinements: int = 10, order: BracketOrder = BracketOrder.linear) -> None: ...
 
     @property
     def width_tol(self) -> float | None:
@@ -107,9 +121,16 @@ class Options:
     @max_refinements.setter
     def max_refinements(self, arg: int, /) -> None: ...
 
-    def __getstate__(self) -> tuple[float | None, list[float], float | None, float | None, float, int, int, int]: ...
+    @property
+    def order(self) -> BracketOrder:
+        """bracket order of solve (steppers and fleets use lines)"""
 
-    def __setstate__(self, arg: tuple[float | None, Sequence[float], float | None, float | None, float, int, int, int], /) -> None: ...
+    @order.setter
+    def order(self, arg: BracketOrder, /) -> None: ...
+
+    def __getstate__(self) -> tuple[float | None, list[float], float | None, float | None, float, int, int, int, BracketOrder]: ...
+
+    def __setstate__(self, arg: tuple[float | None, Sequence[float], float | None, float | None, float, int, int, int, BracketOrder], /) -> None: ...
 
     def __reduce__(self) -> object: ...
 

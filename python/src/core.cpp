@@ -224,12 +224,12 @@ template <class S>
 struct row;
 template <>
 struct row<sectan::segment<double>> {
-    static std::array<double, 11> to(const sectan::segment<double>& g) {
-        return {g.t_start, g.t_end, g.y_start, g.y_end, g.slope, g.intercept, g.lo, g.hi, g.rounding, double(int(g.kind)), double(g.cell)};
+    static std::array<double, 12> to(const sectan::segment<double>& g) {
+        return {g.t_start, g.t_end, g.y_start, g.y_end, g.slope, g.intercept, g.lo, g.hi, g.rounding, double(int(g.kind)), double(g.cell), g.quad};
     }
     static sectan::segment<double> from(const double* r) {
         return {r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8], sectan::motion(int_of(r[9], "segment kind", 0, 1)),
-                int_of(r[10], "segment cell")};
+                int_of(r[10], "segment cell"), r[11]};
     }
 };
 template <>
@@ -381,7 +381,7 @@ nb::object reduce(nb::handle self) {
 
 // ---- pickling helpers -------------------------------------------------------------------------------
 using options_state = std::tuple<std::optional<double>, std::vector<double>, std::optional<double>, std::optional<double>, double,
-                                 std::size_t, std::size_t, int>;
+                                 std::size_t, std::size_t, int, sectan::bracket_order>;
 
 const char* curvature_name(sectan::curvature c) {
     switch (c) {
@@ -458,6 +458,12 @@ NB_MODULE(_core, m) {
         nb::handle(exc).attr("__doc__") = nb::str(doc);
 
     // ---- options
+    nb::enum_<sectan::bracket_order>(m, "BracketOrder", "Options.order: the bounds' shape on a cell")
+        .value("linear", sectan::bracket_order::linear, "secant/tangent lines (strip ~ h^2 in the cell width h)")
+        .value("riccati", sectan::bracket_order::riccati,
+               "quadratics where tighter (strip ~ h^3) for piecewise-constant forcing and a resistance with an R''' bound; "
+               "else lines")
+        .value("automatic", sectan::bracket_order::automatic, "riccati where it applies and width_tol <= 1e-4, else linear");
     nb::class_<sectan::options>(m, "Options",
                                 "How to partition y: width_tol (adaptive) or edges (explicit), not both; neither means "
                                 "width_tol = 1e-6. Safety limits turn a blow-up or endless switching into an error.")
@@ -465,12 +471,13 @@ NB_MODULE(_core, m) {
             "__init__",
             [](sectan::options* o, std::optional<double> width_tol, std::vector<double> edges, std::optional<double> anchor,
                std::optional<double> horizon, double forcing_tol, std::size_t max_intervals, std::size_t max_segments,
-               int max_refinements) {
-                new (o) sectan::options{width_tol, std::move(edges), anchor, horizon, forcing_tol, max_intervals, max_segments, max_refinements};
+               int max_refinements, sectan::bracket_order order) {
+                new (o) sectan::options{width_tol, std::move(edges), anchor, horizon, forcing_tol, max_intervals, max_segments, max_refinements,
+                                        order};
             },
             nb::kw_only(), "width_tol"_a = nb::none(), "edges"_a = std::vector<double>{}, "anchor"_a = nb::none(),
             "horizon"_a = nb::none(), "forcing_tol"_a = 0.0, "max_intervals"_a = std::size_t(1'000'000),
-            "max_segments"_a = std::size_t(50'000'000), "max_refinements"_a = 10)
+            "max_segments"_a = std::size_t(50'000'000), "max_refinements"_a = 10, "order"_a = sectan::bracket_order::linear)
         .def_rw("width_tol", &sectan::options::width_tol, "adaptive mode: upper - lower <= width_tol on [t0, t_end]")
         .def_rw("edges", &sectan::options::edges, "explicit mode: strictly increasing edges of the sub-intervals")
         .def_rw("anchor", &sectan::options::anchor, "where the adaptive partition starts (default: y0)")
@@ -479,12 +486,14 @@ NB_MODULE(_core, m) {
         .def_rw("max_intervals", &sectan::options::max_intervals)
         .def_rw("max_segments", &sectan::options::max_segments)
         .def_rw("max_refinements", &sectan::options::max_refinements)
+        .def_rw("order", &sectan::options::order, "bracket order of solve (steppers and fleets use lines)")
         .def("__getstate__", [](const sectan::options& o) {
-            return options_state{o.width_tol, o.edges, o.anchor, o.horizon, o.forcing_tol, o.max_intervals, o.max_segments, o.max_refinements};
+            return options_state{o.width_tol,     o.edges,         o.anchor,          o.horizon, o.forcing_tol,
+                                 o.max_intervals, o.max_segments, o.max_refinements, o.order};
         })
         .def("__setstate__", [](sectan::options& o, const options_state& s) {
             new (&o) sectan::options{std::get<0>(s), std::get<1>(s), std::get<2>(s), std::get<3>(s),
-                                     std::get<4>(s), std::get<5>(s), std::get<6>(s), std::get<7>(s)};
+                                     std::get<4>(s), std::get<5>(s), std::get<6>(s), std::get<7>(s), std::get<8>(s)};
         })
         .def("__reduce__", &reduce)
         .def("__repr__", [](const sectan::options& o) {

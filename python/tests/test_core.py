@@ -178,3 +178,18 @@ def test_pickled_models_solve_the_same():
     a = sectan.solve(r, f, 0.0, 1.0, 3.0, OPT)
     b = sectan.solve(*pickle.loads(pickle.dumps((r, f))), 0.0, 1.0, 3.0, pickle.loads(pickle.dumps(OPT)))
     assert a.lower(np.linspace(0, 3, 31)).tolist() == b.lower(np.linspace(0, 3, 31)).tolist()
+
+
+def test_riccati_order_brackets_with_fewer_segments():
+    # Quadratic bounds (Options.order) for piecewise-constant forcing: within width_tol, far
+    # fewer segments than the lines, and overlapping the linear bracket everywhere (both hold y).
+    f = forcing.PiecewiseConstant([0.0, 1.0, 2.5], [4.0, 1.0, 2.0])
+    ts = np.linspace(0.0, 4.0, 4001)
+    lin = sectan.solve(sectan.PowerLaw(1.0, 2.2), f, 0.0, 0.5, 4.0, sectan.Options(width_tol=1e-6))
+    ric = sectan.solve(sectan.PowerLaw(1.0, 2.2), f, 0.0, 0.5, 4.0,
+                       sectan.Options(width_tol=1e-6, order=sectan.BracketOrder.riccati))
+    assert ric.max_width <= 1e-6
+    assert sum(ric.segments) * 5 < sum(lin.segments)
+    assert np.all(np.maximum(lin.lower(ts), ric.lower(ts)) <= np.minimum(lin.upper(ts), ric.upper(ts)))
+    o = sectan.Options(width_tol=1e-4, order=sectan.BracketOrder.automatic)
+    assert pickle.loads(pickle.dumps(o)).order == sectan.BracketOrder.automatic
