@@ -189,27 +189,23 @@ int main(int argc, char** argv) {
                         100.0 * double(p.span_check) / double(std::max<std::size_t>(p.n_check, 1)), p.force_turn,
                         p.force_check);
 
-        // How stable are the coefficients? The best candidate refitted on each run alone.
-        nlohmann::json per_run = nlohmann::json::array();
-        if (!d.candidates.empty() && d.candidates.front().usable) {
-            const auto& best = d.candidates.front();
-            const auto keys = best.spec.keys();
-            std::printf("\nbest candidate refitted on each run alone:\n");
-            for (std::size_t k = 0; k < data.runs.size(); ++k) {
-                const auto f = dg::fit_candidate(model, data, {k}, best.spec, best.params, {best.u0[k]});
-                nlohmann::json j{{"run", data.runs[k].label}, {"rms", std::sqrt(f.rss / double(f.n))}};
-                std::printf("  %-8s", data.runs[k].label.c_str());
-                for (std::size_t q = 0; q < keys.size(); ++q) {
-                    j["params"][keys[q]] = f.theta[q];
-                    std::printf("  %s = %.4g", keys[q].c_str(), f.theta[q]);
-                }
-                std::printf("  (rms %.4f m/s)\n", std::sqrt(f.rss / double(f.n)));
-                per_run.push_back(j);
+        // How stable are the coefficients? The verdict's candidate refitted on each run alone.
+        if (!result.refits.empty()) {
+            const auto keys = d.candidates[d.verdict.candidate].spec.keys();
+            std::printf("\nverdict's candidate refitted on each run alone:\n");
+            for (const auto& f : result.refits) {
+                std::printf("  %-8s", f.run.c_str());
+                for (std::size_t q = 0; q < keys.size() && q < f.params.size(); ++q)
+                    std::printf("  %s = %.4g", keys[q].c_str(), f.params[q]);
+                std::printf("  (rms %.4f m/s)\n", f.rms);
             }
         }
+        std::printf("initial speeds (measured start, band, nominal u0):\n");
+        for (std::size_t k = 0; k < d.band.measured.size(); ++k)
+            std::printf("  %-8s %.4f  [%.4f, %.4f]  %.4f\n", d.band.runs[k].c_str(), d.band.measured[k], d.band.lo[k],
+                        d.band.hi[k], d.nominal.u0[k]);
 
         auto report = dg::to_json(result);
-        report["best_refitted_per_run"] = per_run;
         report["zigzag_phases"] = nlohmann::json::array();
         for (const auto& p : phases)
             report["zigzag_phases"].push_back({{"run", p.run}, {"r_max", p.r_max},
@@ -225,6 +221,7 @@ int main(int argc, char** argv) {
         if (!html_path.empty()) {
             dg::html_options ho;
             ho.title = "KVLCC2 zigzags (HSVA): sim-to-real gap of a straight-line surge model";
+            ho.channel_units = {{"v", "m/s"}, {"r", "rad/s"}, {"delta", "rad"}, {"rpm", "1/min"}}; // the data's README
             dg::write_html_report(html_path, result, ho);
             std::cout << "wrote " << html_path << '\n';
         }

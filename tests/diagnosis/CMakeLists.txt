@@ -4,6 +4,7 @@ sectan_add_test(test_diagnosis_simulate SOURCES test_simulate.cpp LIBRARIES sect
 sectan_add_test(test_diagnosis_noise_fit SOURCES test_noise_fit.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_end_to_end SOURCES test_diagnose.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_pipeline SOURCES test_pipeline.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
+sectan_add_test(test_diagnosis_honesty SOURCES test_honesty.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_blind SOURCES test_blind.cpp LIBRARIES sectan::diagnosis
     LABELS diagnosis blind TIMEOUT 1200)
 set_tests_properties(test_diagnosis_blind PROPERTIES
@@ -45,6 +46,16 @@ if(TARGET sectan-diagnose AND TARGET sectan-synth)
         --data ${_data}/short_run.csv --model ${_data}/missing_field.json --out ${_w}/x.json)
     diagnosis_cli(diagnosis_cli_unknown_effect 1 "unknown effect id 'warp'" ${_diag} --data ${_data}/short_run.csv
         --model ${_data}/model.json --out ${_w}/x.json --effects added_mass,warp)
+    # Implausible fits are not findings: a truth beyond the catalogue's bound (k <= 20) is flagged,
+    # and data off the model's scale (a model with 4x the resistance: terminal speed halved) is warned.
+    diagnosis_cli(diagnosis_cli_synth_bound 0 "^$" ${_synth} --out ${_w}/bound.csv --effect added_mass:k=30
+        --samples 1200 --seed 6)
+    diagnosis_cli(diagnosis_cli_at_bound 0 "verdict: unexplained.  every fitted candidate has a parameter at its bound or with a degenerate covariance; not used \\(a parameter at its bound or with a degenerate covariance\\): added_mass \\(added_mass.k at_bound\\)"
+        ${_diag} --data ${_w}/bound.csv --model ${_w}/model.json --out ${_w}/bound.json --effects added_mass)
+    set_tests_properties(diagnosis_cli_at_bound PROPERTIES DEPENDS "diagnosis_cli_synth_bound;diagnosis_cli_synth")
+    diagnosis_cli(diagnosis_cli_scale 0 "warning: measured speed up to [0-9.]+ m/s \\(run '[0-9]+'\\) is [0-9.]+ times the nominal model's terminal speed [0-9.]+ m/s at the largest thrust"
+        ${_diag} --data ${_w}/lag.csv --model ${_data}/model_4d.json --out ${_w}/scale.json --effects resistance_scale)
+    set_tests_properties(diagnosis_cli_scale PROPERTIES DEPENDS diagnosis_cli_synth)
 endif()
 
 # The CSV reader's fuzz target (libFuzzer with clang; a replay driver otherwise).

@@ -3,13 +3,21 @@
 // Held-out error of run k: the candidate is refitted on the other runs (warm start from the full
 // fit), then only run k's initial speed is fitted with the effect parameters frozen, and run k's
 // residual is what the model could not predict. With a single run the in-sample residual is used.
+// A fold whose fit fails makes the candidate unusable (with the reason): scoring the held-out run
+// with the full fit's parameters would use parameters that saw it.
+//
+// Plausibility: a parameter at one of its physical bounds, or with a degenerate covariance (zero
+// or non-finite variance, or part of a null direction), is flagged; such a fit is a symptom, not
+// a finding, and the verdict (pipeline/verdict.hpp) never rests on it.
 #pragma once
 
 #include <sectan/diagnosis/fit/fit.hpp>
 #include <sectan/diagnosis/data/noise.hpp>
 
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -29,7 +37,39 @@ struct candidate_result {
     std::vector<double> heldout_run_rms;
     std::size_t residual_spans = 0; ///< significant spans left by the full fit (in sample)
     bool heldout_is_in_sample = false;
+    std::string unusable_reason;             ///< why usable is false (empty when it is true)
+    std::map<std::string, std::string> flags; ///< parameter key -> "at_bound" / "degenerate_covariance"
+    [[nodiscard]] bool flagged() const { return !flags.empty(); }
 };
+
+/// A fitter with fit_candidate's signature: evaluate_candidate's leave-one-run-out folds use one
+/// (tests inject a failing fold through it).
+using fold_fitter = std::function<fit_result(const nominal_model&, const trial_data&, const std::vector<std::size_t>&,
+                                             const candidate_spec&, std::vector<double>, std::vector<double>,
+                                             const fit_settings&)>;
+
+/// The plausibility flags of a fit of `spec` (see above).
+[[nodiscard]] inline std::map<std::string, std::string> plausibility_flags(const candidate_spec& spec,
+                                                                           const std::vector<double>& theta,
+                                                                           const std::vector<double>& stderr_theta,
+                                                                           const std::vector<char>& cov_null) {
+    std::map<std::string, std::string> flags;
+    const auto keys = spec.keys();
+    std::vector<double> lo, hi;
+    for (const auto& e : spec.effects) {
+        auto l = e->lower_bounds(), h = e->upper_bounds();
+        lo.insert(lo.end(), l.begin(), l.end());
+        hi.insert(hi.end(), h.begin(), h.end());
+    }
+    auto at = [](double x, double b) { return !std::isnan(b) && std::abs(x - b) <= 1e-6 * std::max(1.0, std::abs(b)); };
+    for (std::size_t q = 0; q < keys.size() && q < theta.size(); ++q) {
+        if (at(theta[q], lo[q]) || at(theta[q], hi[q])) flags[keys[q]] = "at_bound";
+        else if ((q < cov_null.size() && cov_null[q]) || q >= stderr_theta.size() || !std::isfinite(stderr_theta[q]) ||
+                 !(stderr_theta[q] > 0))
+            flags[keys[q]] = "degenerate_covariance";
+    }
+    return flags;
+}
 
 /// An effect left out of the ranking, and why (a column the data lacks, a constant channel...).
 struct skipped_effect {
@@ -46,24 +86,31 @@ struct skipped_effect {
 }
 
 /// Fits and scores `spec`; `u0_start` are the nominal fit's initial speeds; `starts` replaces
-/// the effects' own starting points (e.g. a pair warm-started from its singles' fits).
+/// the effects' own starting points (e.g. a pair warm-started from its singles' fits); `band`
+/// bounds every run's start (fit/start.hpp); `fold_fit` fits the leave-one-run-out folds.
 [[nodiscard]] inline candidate_result evaluate_candidate(const nominal_model& m, const trial_data& data,
                                                          const candidate_spec& spec,
                                                          const std::vector<double>& u0_start,
                                                          const noise_estimate& noise,
-                                                         const std::vector<std::vector<double>>& starts = {}) {
+                                                         const std::vector<std::vector<double>>& starts = {},
+                                                         const start_band* band = nullptr,
+                                                         const fold_fitter& fold_fit = fit_candidate) {
     candidate_result c;
     c.spec = spec;
     const auto runs = all_runs(data);
     fit_settings full;
     full.covariance = true;
+    full.band = band;
     fit_result best;
     best.rss = std::numeric_limits<double>::infinity();
     for (const auto& start : starts.empty() ? starting_points(spec, m, data) : starts) {
         auto f = fit_candidate(m, data, runs, spec, start, u0_start, full);
         if (f.usable && f.rss < best.rss) best = std::move(f);
     }
-    if (!std::isfinite(best.rss)) return c; // no usable fit
+    if (!std::isfinite(best.rss)) { // no usable fit
+        c.unusable_reason = "the fit on all runs failed (non-finite simulation from every starting point)";
+        return c;
+    }
     c.usable = true;
     c.params = best.theta;
     c.u0 = best.u0;
@@ -74,6 +121,7 @@ struct skipped_effect {
     for (std::size_t k = 0; k < spec.size(); ++k)
         c.stderr_params.push_back(k < best.cov_diag.size() ? std::sqrt(std::max(best.cov_diag[k], 0.0) * s2 * noise.inflation())
                                                            : std::numeric_limits<double>::quiet_NaN());
+    c.flags = plausibility_flags(spec, c.params, c.stderr_params, best.cov_null);
     const double n_eff = double(c.n) / noise.inflation();
     c.bic = n_eff * std::log(c.rss / double(c.n)) + double(p_total) * std::log(n_eff);
     if (runs.size() < 2 || spec.size() == 0) {
@@ -96,11 +144,26 @@ struct skipped_effect {
                     train.push_back(j);
                     u0_train.push_back(c.u0[j]);
                 }
-            auto f = fit_candidate(m, data, train, spec, c.params, u0_train, {});
-            const auto& theta = f.usable ? f.theta : c.params;
-            fit_settings fixed;
-            fixed.fix_theta = true;
-            auto h = fit_candidate(m, data, {k}, spec, theta, {c.u0[k]}, fixed);
+            fit_settings fold;
+            fold.band = band;
+            auto f = fold_fit(m, data, train, spec, c.params, u0_train, fold);
+            fit_result h;
+            if (f.usable) {
+                fit_settings fixed = fold;
+                fixed.fix_theta = true;
+                h = fold_fit(m, data, {k}, spec, f.theta, {c.u0[k]}, fixed);
+            }
+            if (!f.usable || !h.usable) {
+                // Never score run k with parameters that saw it: the candidate cannot be validated.
+                c.usable = false;
+                c.unusable_reason = sectan::message("leave-one-run-out fold without run '", data.runs[k].label, "': ",
+                                                    f.usable ? "predicting the held-out run failed" : "the fit failed",
+                                                    " (no held-out score without leaked parameters)");
+                c.heldout_rss = c.heldout_rms = c.heldout_gap = std::numeric_limits<double>::infinity();
+                c.shrink = -std::numeric_limits<double>::infinity();
+                c.heldout_run_rms.clear();
+                return c;
+            }
             c.heldout_rss += h.rss;
             c.heldout_n += h.n;
             c.heldout_run_rms.push_back(std::sqrt(h.rss / double(h.n)));

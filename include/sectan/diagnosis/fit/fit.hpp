@@ -2,11 +2,16 @@
 //
 // One residual block per run: the run's simulated measured speed minus the data, differentiated
 // by ceres::Jet through simulate_run. Parameter blocks: the effects' parameters (shared by every
-// run) and each run's initial speed (a nuisance). Physical bounds go to Ceres; standard errors
-// come from ceres::Covariance (the caller scales them by the residual variance).
+// run) and each run's start, a nuisance: the predicted *measurement* at the first sample (the
+// state u0 minus the output offsets, e.g. a sensor bias), so that fit_settings::band can hold it
+// near the measured start (fit/start.hpp). Physical bounds go to Ceres; standard errors come
+// from ceres::Covariance (the caller scales them by the residual variance).
 #pragma once
 
+#include <sectan/diagnosis/fit/start.hpp>
 #include <sectan/diagnosis/model/simulate.hpp>
+
+#include <Eigen/Eigenvalues>
 
 #include <ceres/ceres.h>
 #include <ceres/covariance.h>
@@ -44,6 +49,7 @@ struct fit_result {
     std::vector<double> theta;     ///< effect parameters
     std::vector<double> u0;        ///< per fitted run (same order as the `runs` argument)
     std::vector<double> cov_diag;  ///< diag((J^T J)^-1) for theta; empty when not computed/singular
+    std::vector<char> cov_null;    ///< per theta: zero variance, or part of a null direction of the covariance
     double rss = 0;                ///< sum of squared residuals (m/s)^2
     std::size_t n = 0;             ///< residual count
     bool usable = false;
@@ -67,7 +73,9 @@ struct run_cost {
             active.push_back({e.get(), params[0] + off});
             off += e->size();
         }
-        const T& u0 = params[n_theta > 0 ? 1 : 0][0];
+        T u0 = params[n_theta > 0 ? 1 : 0][0]; // the predicted measurement at t[0]...
+        for (const auto& a : active)
+            if (a.e->has_output()) u0 -= a.e->output(a.p, *run, 0); // ...less the output offsets
         simulate_run<T>(*model, active, *run, u0, substeps, residuals);
         for (std::size_t i = 0; i < run->size(); ++i) {
             residuals[i] -= run->speed[i];
@@ -84,7 +92,43 @@ struct fit_settings {
     int max_iterations = 60;
     bool covariance = false;
     bool fix_theta = false; ///< fit only the initial speeds (held-out prediction)
+    const start_band* band = nullptr; ///< per data run: bounds of the predicted first measurement
 };
+
+/// Sum of the output offsets (sensor bias, current...) of `theta` at run's first sample.
+[[nodiscard]] inline double start_offset(const candidate_spec& spec, const std::vector<double>& theta,
+                                         const run_data& run) {
+    double o = 0;
+    std::size_t off = 0;
+    for (const auto& e : spec.effects) {
+        if (e->has_output()) o += e->output(theta.data() + off, run, 0);
+        off += e->size();
+    }
+    return o;
+}
+
+namespace detail {
+
+/// Per parameter: zero or non-finite variance, or a share of a null direction of the correlation
+/// matrix (a pseudo-inverse drops such directions, so their variance reads as exact).
+[[nodiscard]] inline std::vector<char> null_directions(const std::vector<double>& c, std::size_t p) {
+    std::vector<char> null(p, 0);
+    Eigen::MatrixXd r(p, p);
+    bool ok = true;
+    for (std::size_t i = 0; i < p; ++i)
+        if (!(std::isfinite(c[i * p + i]) && c[i * p + i] > 0)) null[i] = 1, ok = false;
+    if (!ok) return null;
+    for (std::size_t i = 0; i < p; ++i)
+        for (std::size_t j = 0; j < p; ++j) r(i, j) = c[i * p + j] / std::sqrt(c[i * p + i] * c[j * p + j]);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(r);
+    for (Eigen::Index k = 0; k < es.eigenvalues().size(); ++k)
+        if (!(es.eigenvalues()(k) > 1e-9 * double(p)))
+            for (std::size_t i = 0; i < p; ++i)
+                if (std::abs(es.eigenvectors()(Eigen::Index(i), k)) > 0.1) null[i] = 1;
+    return null;
+}
+
+} // namespace detail
 
 /// Fits `spec` on the listed runs from theta0 and per-run initial speeds u0.
 [[nodiscard]] inline fit_result fit_candidate(const nominal_model& m, const trial_data& data,
@@ -107,6 +151,11 @@ struct fit_settings {
         if (!std::isnan(lo[k])) res.theta[k] = std::max(res.theta[k], lo[k]);
         if (!std::isnan(hi[k])) res.theta[k] = std::min(res.theta[k], hi[k]);
     }
+    // The start parameter is the predicted first measurement, clamped into the band.
+    for (std::size_t r = 0; r < runs.size(); ++r) {
+        res.u0[r] += start_offset(spec, res.theta, data.runs[runs[r]]);
+        if (settings.band) res.u0[r] = std::clamp(res.u0[r], settings.band->lo[runs[r]], settings.band->hi[runs[r]]);
+    }
     for (std::size_t r = 0; r < runs.size(); ++r) {
         const run_data& run = data.runs[runs[r]];
         auto* cost = new ceres::DynamicAutoDiffCostFunction<detail::run_cost, jet_stride>(
@@ -120,6 +169,11 @@ struct fit_settings {
         blocks.push_back(&res.u0[r]);
         cost->SetNumResiduals(int(run.size()));
         problem.AddResidualBlock(cost, nullptr, blocks);
+        if (settings.band && settings.band->lo[runs[r]] < settings.band->hi[runs[r]]) {
+            problem.SetParameterLowerBound(&res.u0[r], 0, settings.band->lo[runs[r]]);
+            problem.SetParameterUpperBound(&res.u0[r], 0, settings.band->hi[runs[r]]);
+        } else if (settings.band)
+            problem.SetParameterBlockConstant(&res.u0[r]); // zero noise: the start is the measurement
         res.n += run.size();
     }
     if (p > 0) {
@@ -143,6 +197,7 @@ struct fit_settings {
     res.usable = summary.IsSolutionUsable() && std::isfinite(summary.final_cost);
     res.rss = 2.0 * summary.final_cost;
     res.iterations = int(summary.iterations.size());
+    for (std::size_t r = 0; r < runs.size(); ++r) res.u0[r] -= start_offset(spec, res.theta, data.runs[runs[r]]);
     if (settings.covariance && p > 0 && res.usable && !settings.fix_theta) {
         ceres::Covariance::Options co;
         co.algorithm_type = ceres::DENSE_SVD;
@@ -154,7 +209,9 @@ struct fit_settings {
             std::vector<double> c(p * p);
             cov.GetCovarianceBlock(res.theta.data(), res.theta.data(), c.data());
             for (std::size_t k = 0; k < p; ++k) res.cov_diag.push_back(c[k * p + k]);
-        }
+            res.cov_null = detail::null_directions(c, p);
+        } else
+            res.cov_null.assign(p, 1);
     }
     return res;
 }

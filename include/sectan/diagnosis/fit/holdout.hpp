@@ -4,6 +4,7 @@
 // holdout file, only the run's initial speed being fitted (it is a nuisance, as in
 // leave-one-run-out). The noise of the holdout trials is estimated on them, the same way the
 // pipeline does on the data (a high-pass of the nominal residual): new trials may be noisier.
+// Each holdout run's start is held to its measured start (fit/start.hpp) with that noise.
 // The pipeline (pipeline/run.hpp) rescores every candidate with these and ranks them again.
 #pragma once
 
@@ -25,18 +26,21 @@ struct holdout_summary {
     noise_estimate noise;
     double nominal_rms = 0, nominal_gap = 0;
     std::vector<double> nominal_run_rms;
+    start_band band; ///< the holdout runs' start bands
 };
 
 namespace detail {
 
 /// Predicts the holdout runs with frozen parameters; fills the held-out fields of c.
-inline void predict_holdout(const nominal_model& m, const trial_data& holdout, candidate_result& c) {
+inline void predict_holdout(const nominal_model& m, const trial_data& holdout, candidate_result& c,
+                            const start_band& band) {
     c.heldout_rss = 0;
     c.heldout_n = 0;
     c.heldout_run_rms.clear();
     c.heldout_is_in_sample = false;
     fit_settings fixed;
     fixed.fix_theta = true;
+    fixed.band = &band;
     for (std::size_t k = 0; k < holdout.runs.size(); ++k) {
         auto h = fit_candidate(m, holdout, {k}, c.spec, c.params, {holdout.runs[k].speed.front()}, fixed);
         if (!h.usable) {
@@ -56,17 +60,14 @@ inline void predict_holdout(const nominal_model& m, const trial_data& holdout, c
 } // namespace detail
 
 /// The holdout trials' nominal prediction and noise; `fallback` is the noise used when none can
-/// be estimated on them (every window near a thrust change).
+/// be estimated on them (every window near a thrust change); starts within start_sigmas of it.
 [[nodiscard]] inline holdout_summary holdout_nominal(const nominal_model& m, const trial_data& holdout,
-                                                     const noise_estimate& fallback) {
+                                                     const noise_estimate& fallback, double start_sigmas = 3) {
     if (holdout.runs.empty()) throw sectan::input_error(holdout.source + ": no runs");
     holdout_summary s;
     s.source = holdout.source;
     s.samples = holdout.samples();
     for (const auto& r : holdout.runs) s.runs.push_back(r.label);
-    candidate_result nominal;
-    nominal.usable = true;
-    detail::predict_holdout(m, holdout, nominal);
     std::vector<std::vector<double>> ts, res;
     std::vector<std::vector<char>> skip;
     fit_settings fixed;
@@ -83,6 +84,10 @@ inline void predict_holdout(const nominal_model& m, const trial_data& holdout, c
     s.noise = estimate_noise(ts, res, skip);
     if (!(s.noise.sigma > 0)) s.noise = estimate_noise(ts, res);
     if (!(s.noise.sigma > 0)) s.noise = fallback;
+    s.band = make_start_band(holdout, s.noise.sigma, start_sigmas);
+    candidate_result nominal;
+    nominal.usable = true;
+    detail::predict_holdout(m, holdout, nominal, s.band);
     s.nominal_rms = nominal.heldout_rms;
     s.nominal_gap = gap_of(s.nominal_rms, s.noise.sigma);
     s.nominal_run_rms = nominal.heldout_run_rms;
@@ -103,7 +108,7 @@ inline std::optional<skipped_effect> score_on_holdout(candidate_result& c, const
             c.heldout_run_rms.clear();
             return skipped_effect{e->id(), "not evaluable on the holdout file " + holdout.source + ": " + *why};
         }
-    detail::predict_holdout(m, holdout, c);
+    detail::predict_holdout(m, holdout, c, s.band);
     c.heldout_gap = gap_of(c.heldout_rms, s.noise.sigma);
     c.shrink = s.nominal_gap > 0 ? 1 - c.heldout_gap / s.nominal_gap : 0.0;
     return {};

@@ -13,6 +13,8 @@
 
 #include <sectan/diagnosis/fit/evaluate.hpp>
 #include <sectan/diagnosis/fit/residual.hpp>
+#include <sectan/diagnosis/fit/scale.hpp>
+#include <sectan/diagnosis/fit/start.hpp>
 #include <sectan/diagnosis/fit/spans.hpp>
 #include <sectan/diagnosis/model/envelope.hpp>
 #include <sectan/diagnosis/pipeline/options.hpp>
@@ -52,6 +54,8 @@ struct diagnosis {
     noise_estimate noise_filter; ///< first-stage (high-pass) estimate, used for the spans
     bool noise_refined = false;  ///< sigma taken from a noise-level candidate's residual
     std::vector<std::string> noise_from;
+    start_band band;   ///< each run's start band (from the first-stage noise)
+    scale_check scale; ///< is the data on the model's scale (fit/scale.hpp)
 };
 
 /// The verdict on d's spans and ranked candidates.
@@ -116,7 +120,13 @@ inline void nominal_step(diagnosis& d, const nominal_model& m, const trial_data&
     d.noise = estimate_noise(ts, res, skip);
     if (!(d.noise.sigma > 0)) d.noise = estimate_noise(ts, res); // every window near a change
     if (!(d.noise.sigma > 0)) d.noise.sigma = d.noise.sigma_white = 1e-12;
-    d.nominal = evaluate_candidate(m, data, {}, u0_first, d.noise); // BIC with the noise model
+    // The nominal model starts where the ship was: its start held to the measured one.
+    d.band = make_start_band(data, d.noise.sigma, opt.start_sigmas);
+    const auto u0_free = d.nominal.u0;
+    d.nominal = evaluate_candidate(m, data, {}, u0_free, d.noise, {}, &d.band); // BIC with the noise model
+    if (!d.nominal.usable)
+        throw sectan::solver_error(data.source + ": the nominal model cannot be fitted to the data from the measured "
+                                                 "initial speeds (non-finite simulation)");
     d.noise_filter = d.noise;
     d.nominal_rms = d.nominal.heldout_rms;
     d.nominal_gap = gap_of(d.nominal_rms, d.noise.sigma);
@@ -143,7 +153,7 @@ public:
         parallel_for(specs.size(), opt_.jobs, [&](std::size_t i) {
             std::vector<std::vector<double>> starts;
             if (!warm.empty()) starts.push_back(warm[i]);
-            out[i] = evaluate_candidate(m_, data_, specs[i], d.nominal.u0, d.noise, starts);
+            out[i] = evaluate_candidate(m_, data_, specs[i], d.nominal.u0, d.noise, starts, &d.band);
             out[i].residual_spans = count_residual_spans(m_, data_, out[i], d.noise, opt_.spans);
             tick();
         });
@@ -247,6 +257,7 @@ inline std::string pair_rejection(const candidate_result& c, const candidate_res
     d.samples = data.samples();
     if (data.runs.empty()) throw sectan::input_error(data.source + ": no runs");
     const auto usable = candidate_effects(registry, data, opt, d.skipped);
+    d.scale = check_scale(m, data, opt.scale_factor);
     nominal_step(d, m, data, opt);
 
     candidate_runner runner(m, data, opt, usable.size());

@@ -31,6 +31,8 @@ struct diagnose_options {
     double pair_param_z = 2;          ///< ...and every parameter beyond this many standard errors
     double ambiguity_chi2 = 10;       ///< held-out RSS difference (in noise units) for "ambiguous"
     ambiguity_options ambiguity;      ///< the force-history rule (run_diagnosis only)
+    double start_sigmas = 3;          ///< each run's start held within this many noise sigmas of the measured start
+    double scale_factor = 1.5;        ///< warn when speeds/accelerations are off the model's scale by more
 };
 
 /// Settings of run_diagnosis(): the above plus what to try and where to validate.

@@ -12,6 +12,7 @@
 
 #include <sectan/diagnosis/fit/ambiguity.hpp>
 #include <sectan/diagnosis/fit/holdout.hpp>
+#include <sectan/diagnosis/fit/refit.hpp>
 #include <sectan/diagnosis/pipeline/diagnose.hpp>
 #include <sectan/diagnosis/pipeline/options.hpp>
 #include <sectan/diagnosis/pipeline/verdict.hpp>
@@ -31,6 +32,7 @@ struct diagnosis_result {
     const ambiguity ambiguous;                    ///< per candidate of findings.candidates
     const diagnose_options options;               ///< the thresholds used (quoted by the reports)
     const trial_data data;                        ///< the data file's trials (drawn by the HTML report)
+    const std::vector<run_refit> refits;          ///< the verdict's candidate (else the best) refitted per run
 
     [[nodiscard]] const diagnosis_verdict& verdict() const { return findings.verdict; }
     /// "holdout file" or "leave-one-run-out" (the report's `heldout_method`).
@@ -41,8 +43,9 @@ namespace detail {
 
 /// Hold-out step: rescores every candidate (and rejected pair) on `holdout`, ranks again; an
 /// effect not evaluable there joins d.skipped (once).
-inline holdout_summary holdout_step(diagnosis& d, const nominal_model& m, const trial_data& holdout) {
-    auto s = holdout_nominal(m, holdout, d.noise);
+inline holdout_summary holdout_step(diagnosis& d, const nominal_model& m, const trial_data& holdout,
+                                    double start_sigmas = 3) {
+    auto s = holdout_nominal(m, holdout, d.noise, start_sigmas);
     auto score = [&](candidate_result& c) {
         const auto sk = score_on_holdout(c, m, holdout, s);
         if (sk && std::none_of(d.skipped.begin(), d.skipped.end(), [&](const skipped_effect& x) { return x.id == sk->id; }))
@@ -61,10 +64,12 @@ inline holdout_summary holdout_step(diagnosis& d, const nominal_model& m, const 
                                                     const diagnosis_options& o = {}) {
     auto d = detail::rank_candidates(m, data, o.registry, o);
     std::optional<holdout_summary> hs;
-    if (o.holdout) hs = detail::holdout_step(d, m, *o.holdout);
+    if (o.holdout) hs = detail::holdout_step(d, m, *o.holdout, o.start_sigmas);
     auto amb = find_ambiguity(d.candidates, m, data, o.ambiguity);
     d.verdict = with_ambiguity(decide_verdict(d, o, hs ? " (on the data file)" : ""), d.candidates, amb);
-    return {std::move(d), std::move(hs), std::move(amb), static_cast<const diagnose_options&>(o), data};
+    auto refits = d.candidates.empty() ? std::vector<run_refit>{}
+                                       : refit_per_run(m, data, d.candidates[d.verdict.candidate], &d.band);
+    return {std::move(d), std::move(hs), std::move(amb), static_cast<const diagnose_options&>(o), data, std::move(refits)};
 }
 
 } // namespace sectan::diagnosis

@@ -4,6 +4,9 @@
 //   unexplained no usable candidate, or the best removes less than
 //               diagnose_options::explained_fraction of the held-out gap;
 //   explained   otherwise, with the effects, parameters and the candidates that fit as well.
+// The verdict rests on the best usable candidate without plausibility flags (a parameter at a
+// bound or with a degenerate covariance, fit/evaluate.hpp); better-ranked flagged ones are named
+// in the reason, never the verdict.
 #pragma once
 
 #include <sectan/diagnosis/data/noise.hpp>
@@ -40,6 +43,7 @@ struct diagnosis_verdict {
     double shrink = 0;
     std::vector<std::vector<std::string>> ambiguous_with;
     std::size_t residual_spans = 0; ///< significant spans left by the verdict's candidate
+    std::size_t candidate = 0;      ///< index in the ranking of the candidate the verdict rests on
     std::string reason;
 };
 
@@ -48,6 +52,14 @@ namespace detail {
 /// A threshold share in words: "half" (the wording at the default 0.5), else "60%".
 [[nodiscard]] inline std::string share_words(double f) {
     return f == 0.5 ? std::string("half") : sectan::message(100 * f, "%");
+}
+
+/// "added_mass (added_mass.k at_bound)" for the reason.
+[[nodiscard]] inline std::string flagged_words(const candidate_result& c) {
+    std::string ids, why;
+    for (const auto& e : c.spec.ids()) ids += (ids.empty() ? "" : "+") + e;
+    for (const auto& [k, f] : c.flags) why += (why.empty() ? "" : ", ") + k + " " + f;
+    return ids + " (" + why + ")";
 }
 
 } // namespace detail
@@ -67,14 +79,30 @@ namespace detail {
     if (ranked.empty() || !ranked.front().usable) {
         v.status = verdict_status::unexplained;
         v.reason = "no candidate effect could be fitted";
+        if (!ranked.empty() && !ranked.front().unusable_reason.empty()) {
+            std::string ids;
+            for (const auto& e : ranked.front().spec.ids()) ids += (ids.empty() ? "" : "+") + e;
+            v.reason += " (best-ranked " + ids + ": " + ranked.front().unusable_reason + ")";
+        }
         return v;
     }
-    const auto& best = ranked.front();
+    std::size_t b = 0;
+    std::string passed;
+    for (; b < ranked.size() && ranked[b].usable && ranked[b].flagged(); ++b)
+        passed += (passed.empty() ? "" : ", ") + detail::flagged_words(ranked[b]);
+    if (!passed.empty()) passed = "; not used (a parameter at its bound or with a degenerate covariance): " + passed;
+    if (b == ranked.size() || !ranked[b].usable) {
+        v.status = verdict_status::unexplained;
+        v.reason = "every fitted candidate has a parameter at its bound or with a degenerate covariance" + passed;
+        return v;
+    }
+    v.candidate = b;
+    const auto& best = ranked[b];
     v.shrink = best.shrink;
     if (best.shrink < opt.explained_fraction) {
         v.status = verdict_status::unexplained;
         v.reason = "the best candidate removes less than " + detail::share_words(opt.explained_fraction) +
-                   " of the held-out gap";
+                   " of the held-out gap" + passed;
         return v;
     }
     v.status = verdict_status::explained;
@@ -82,15 +110,16 @@ namespace detail {
     const auto keys = best.spec.keys();
     for (std::size_t q = 0; q < keys.size(); ++q) v.params[keys[q]] = best.params[q];
     const double unit = noise.sigma * noise.sigma * noise.inflation();
-    for (std::size_t j = 1; j < ranked.size(); ++j) {
+    for (std::size_t j = 0; j < ranked.size(); ++j) {
         const auto& c = ranked[j];
-        if (c.usable && c.shrink >= opt.explained_fraction && (c.heldout_rss - best.heldout_rss) / unit < opt.ambiguity_chi2)
+        if (j != b && c.usable && !c.flagged() && c.shrink >= opt.explained_fraction && (c.heldout_rss - best.heldout_rss) / unit < opt.ambiguity_chi2)
             v.ambiguous_with.push_back(c.spec.ids());
     }
     v.reason = v.ambiguous_with.empty()
                    ? "the best candidate removes at least " + detail::share_words(opt.explained_fraction) +
                          " of the held-out gap"
                    : "explained, but other candidates fit the held-out data as well";
+    v.reason += passed;
     v.residual_spans = best.residual_spans;
     if (best.residual_spans > 0)
         v.reason += sectan::message("; but ", best.residual_spans, " significant spans remain in its residual", residual_where,
@@ -103,7 +132,9 @@ namespace detail {
 [[nodiscard]] inline diagnosis_verdict with_ambiguity(diagnosis_verdict v, const std::vector<candidate_result>& ranked,
                                                       const ambiguity& a) {
     if (ranked.empty() || a.with.empty() || v.status == verdict_status::none) return v;
-    for (std::size_t j : a.with[0]) {
+    if (v.candidate >= a.with.size()) return v;
+    for (std::size_t j : a.with[v.candidate]) {
+        if (ranked[j].flagged()) continue;
         const auto ids = ranked[j].spec.ids();
         if (std::find(v.ambiguous_with.begin(), v.ambiguous_with.end(), ids) == v.ambiguous_with.end())
             v.ambiguous_with.push_back(ids);

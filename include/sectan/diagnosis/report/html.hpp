@@ -11,11 +11,13 @@
 #include <sectan/diagnosis/fit/ambiguity.hpp>
 #include <sectan/diagnosis/pipeline/run.hpp>
 #include <sectan/diagnosis/report/gnuplot.hpp>
+#include <sectan/diagnosis/report/units.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -25,6 +27,9 @@ namespace sectan::diagnosis {
 struct html_options {
     std::string title = "sectan diagnosis";
     std::size_t max_plot_points = 2000; ///< per series; longer runs are thinned for drawing only
+    double shade_below = 0.6;           ///< shade a run's gap spans only when they cover less of it
+    double kilonewton_above = 1e4;      ///< forces drawn in kN from this magnitude (N)
+    std::map<std::string, std::string> channel_units; ///< channel name -> unit (coefficients, keys)
 };
 
 /// One speed bin of the implied resistance, for the figure.
@@ -137,10 +142,29 @@ inline std::vector<std::string> varying_channels(const run_data& run) {
     return out;
 }
 
+/// The candidate the verdict rests on (the best usable one when there is no verdict), or null.
+inline const candidate_result* drawn_candidate(const diagnosis& d) {
+    const std::size_t i = d.verdict.candidate < d.candidates.size() ? d.verdict.candidate : 0;
+    return i < d.candidates.size() && d.candidates[i].usable ? &d.candidates[i] : nullptr;
+}
+
+/// Share of run k's samples inside gap spans.
+inline double span_coverage(const diagnosis& d, std::size_t k, std::size_t n) {
+    std::size_t in = 0;
+    for (const auto& s : d.spans)
+        if (s.run_index == k) in += s.last - s.first + 1;
+    return n ? double(in) / double(n) : 0.0;
+}
+
+/// "delta / 0.611 rad": how a normalised trace was scaled.
+inline std::string scaled_label(const std::string& name, double scale, const std::string& unit) {
+    return name + " / " + fmt("%.3g", scale) + (unit.empty() || unit[0] == '[' ? "" : " " + unit);
+}
+
 inline gnuplot_figure run_figure(const diagnosis& d, const trial_data& data, std::size_t k, const html_options& o) {
     const auto& run = data.runs[k];
     const nominal_model& m = d.model;
-    const candidate_result* best = d.candidates.empty() || !d.candidates.front().usable ? nullptr : &d.candidates.front();
+    const candidate_result* best = drawn_candidate(d);
     std::vector<double> y, force;
     if (best && k < best->u0.size()) {
         y = simulate_run(m, best->spec.effects, best->params, run, best->u0[k]);
@@ -151,55 +175,87 @@ inline gnuplot_figure run_figure(const diagnosis& d, const trial_data& data, std
         c1.u0 = {best->u0[k]};
         force = equivalent_force(m, one, c1);
     }
-    const auto chans = varying_channels(run);
+    // The lower panel's traces, each scaled to max |x| = 1 and labelled with its scale: the
+    // thrust (the run's input) and every varying channel.
+    std::vector<std::string> names{"thrust"};
+    std::vector<const std::vector<double>*> cols{&run.thrust};
+    for (const auto& c : varying_channels(run)) {
+        names.push_back(c);
+        cols.push_back(&run.channels.at(c));
+    }
     std::vector<double> scale;
-    for (const auto& c : chans) {
+    for (const auto* c : cols) {
         double s = 0;
-        for (double x : run.channels.at(c)) s = std::max(s, std::abs(x));
+        for (double x : *c) s = std::max(s, std::abs(x));
         scale.push_back(s > 0 ? s : 1);
     }
+    double fmax = 0;
+    for (double x : force)
+        if (std::isfinite(x)) fmax = std::max(fmax, std::abs(x));
+    const bool kilo = fmax >= o.kilonewton_above;
+    const double fdiv = kilo ? 1000.0 : 1.0;
     const std::size_t stride = std::max<std::size_t>(1, (run.size() + o.max_plot_points - 1) / o.max_plot_points);
     std::ostringstream sp, fo;
     sp.precision(7);
     fo.precision(6);
     const bool env = k < d.envelopes.size() && d.envelopes[k].lower.size() == run.size();
     for (std::size_t i = 0; i < run.size(); i += stride) {
-        sp << run.t[i] << ' ' << run.speed[i] << ' ' << (env ? d.envelopes[k].lower[i] : NAN) << ' '
-           << (env ? d.envelopes[k].upper[i] : NAN) << ' ' << (y.empty() ? NAN : y[i]) << '\n';
-        fo << run.t[i] << ' ' << (i < force.size() ? force[i] : NAN);
-        for (std::size_t c = 0; c < chans.size(); ++c) fo << ' ' << run.channels.at(chans[c])[i] / scale[c];
+        const double lo = env ? d.envelopes[k].lower[i] : NAN, hi = env ? d.envelopes[k].upper[i] : NAN;
+        const double yb = y.empty() ? NAN : y[i];
+        sp << run.t[i] << ' ' << run.speed[i] << ' ' << lo << ' ' << hi << ' ' << yb << ' '
+           << run.speed[i] - 0.5 * (lo + hi) << ' ' << run.speed[i] - yb << '\n';
+        fo << run.t[i] << ' ' << (i < force.size() ? force[i] / fdiv : NAN);
+        for (std::size_t c = 0; c < cols.size(); ++c) fo << ' ' << (*cols[c])[i] / scale[c];
         fo << '\n';
     }
     gnuplot_figure f;
     f.width = 1000;
-    f.height = 560;
+    f.height = 900;
     f.data["speed.dat"] = sp.str();
     f.data["force.dat"] = fo.str();
     std::ostringstream s;
-    s << "set datafile missing 'nan'\nset grid lc rgb '#dddddd'\nset key top right opaque box font ',10'\n";
+    s << "set datafile missing 'nan'\nset grid lc rgb '#dddddd'\n";
     s << "set xrange [" << run.t.front() << ":" << run.t.back() << "]\n";
+    // Shading says something only where it leaves part of the run unshaded.
+    const double cover = span_coverage(d, k, run.size());
+    const bool shade = cover < o.shade_below;
     int obj = 1;
-    for (const auto& span : d.spans)
-        if (span.run_index == k)
-            s << "set object " << obj++ << " rect from " << span.t_start << ", graph 0 to "
-              << std::max(span.t_end, span.t_start + 1e-3 * (run.t.back() - run.t.front()))
-              << ", graph 1 fc rgb '#f6c3bd' fs solid 0.55 noborder behind\n";
-    s << "set multiplot title " << gnuplot_text("run " + run.label + "  (shaded: gap spans)") << "\n";
+    if (shade)
+        for (const auto& span : d.spans)
+            if (span.run_index == k)
+                s << "set object " << obj++ << " rect from " << span.t_start << ", graph 0 to "
+                  << std::max(span.t_end, span.t_start + 1e-3 * (run.t.back() - run.t.front()))
+                  << ", graph 1 fc rgb '#f6c3bd' fs solid 0.55 noborder behind\n";
+    const std::string title =
+        "run " + run.label +
+        (obj > 1 ? "  (shaded: gap spans, " + fmt("%.0f", 100 * cover) + "% of the run)"
+                 : cover > 0 ? "  (gap spans cover " + fmt("%.0f", 100 * cover) + "% of the run: not shaded)"
+                             : "  (no gap span)");
+    s << "set multiplot title " << gnuplot_text(title) << "\n";
     s << "set lmargin at screen 0.09\nset rmargin at screen 0.91\n";
-    s << "set tmargin at screen 0.92\nset bmargin at screen 0.47\nset format x ''\n";
+    // Keys sit above their panels, never over the curves.
+    s << "set key at screen 0.5, screen 0.915 center center horizontal maxcols 2 font ',10' samplen 3\n";
+    s << "set tmargin at screen 0.88\nset bmargin at screen 0.60\nset format x ''\n";
     s << "set ylabel 'speed (m/s)'\n";
     s << "plot 'speed.dat' u 1:2 w l lw 1 lc rgb '#555555' t 'measured', "
-      << "'' u 1:3 w l lw 2 lc rgb '#1f77b4' t 'nominal envelope (lower)', "
-      << "'' u 1:4 w l lw 1 dt 2 lc rgb '#0b3d6b' t 'nominal envelope (upper)'";
+      << "'' u 1:3 w l lw 2 lc rgb '#1f77b4' t 'nominal envelope, lower bound', "
+      << "'' u 1:4 w l lw 2 dt 2 lc rgb '#ff7f0e' t 'nominal envelope, upper bound'";
     if (best) s << ", '' u 1:5 w l lw 2 lc rgb '#d62728' t " << gnuplot_text("best: " + join_ids(best->spec.ids()));
-    s << "\nset tmargin at screen 0.42\nset bmargin at screen 0.09\nset format x '%g'\nset xlabel 't (s)'\n";
-    s << "set ylabel 'extra force of best model (N)'\nset key top right opaque box font ',9'\n";
-    if (!chans.empty()) s << "set y2range [-1.05:1.05]\nset y2tics\nset y2label 'channel / max|channel|'\n";
-    s << "plot 'force.dat' u 1:2 w l lw 2 lc rgb '#d62728' t 'extra force'";
-    const char* colors[] = {"#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b", "#e377c2"};
-    for (std::size_t c = 0; c < chans.size(); ++c)
-        s << ", '' u 1:" << c + 3 << " axes x1y2 w l lw 1 lc rgb '" << colors[c % 6] << "' t "
-          << gnuplot_text(chans[c]);
+    s << "\nset key at screen 0.5, screen 0.555 center center horizontal maxcols 2 font ',10' samplen 3\n";
+    s << "set tmargin at screen 0.53\nset bmargin at screen 0.39\n";
+    s << "set ylabel 'measured - model (m/s)'\n";
+    s << "plot 0 w l lc rgb '#888888' notitle, 'speed.dat' u 1:6 w l lw 1 lc rgb '#1f77b4' t 'measured - nominal (envelope middle)'";
+    if (best) s << ", '' u 1:7 w l lw 1 lc rgb '#d62728' t 'measured - best model'";
+    s << "\nset key at screen 0.5, screen 0.33 center center horizontal maxcols 3 font ',10' samplen 3\n";
+    s << "set tmargin at screen 0.29\nset bmargin at screen 0.07\nset format x '%g'\nset xlabel 't (s)'\n";
+    s << "set ylabel " << gnuplot_text(std::string("extra force of best model (") + (kilo ? "kN" : "N") + ")") << "\n";
+    s << "set y2range [-1.05:1.05]\nset y2tics\nset y2label 'trace / its scale (in the key)'\n";
+    s << "plot 'force.dat' u 1:2 w l lw 2 lc rgb '#d62728' t "
+      << gnuplot_text(std::string("extra force (") + (kilo ? "kN" : "N") + ")");
+    const char* colors[] = {"#000000", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b", "#e377c2"};
+    for (std::size_t c = 0; c < cols.size(); ++c)
+        s << ", '' u 1:" << c + 3 << " axes x1y2 w l lw 1 " << (c == 0 ? "dt 3 " : "") << "lc rgb '" << colors[c % 7]
+          << "' t " << gnuplot_text(scaled_label(names[c], scale[c], column_unit(names[c], o.channel_units)));
     s << "\nunset multiplot\n";
     f.script = s.str();
     return f;
@@ -268,7 +324,21 @@ inline std::string heldout_words(const diagnosis_result& r) {
     return r.holdout ? "holdout file " + r.holdout->source : r.heldout_method();
 }
 
-inline std::string verdict_words(const diagnosis_result& r) {
+/// "force:v*r.k = 6872 &plusmn; 16 kg" with its unit; a flagged value says so ("&plusmn; 0 (degenerate)").
+inline std::string param_html(const candidate_result& c, std::size_t q, const html_options& o) {
+    const auto key = c.spec.keys()[q];
+    const auto unit = parameter_unit(key, o.channel_units);
+    const auto flag = c.flags.find(key);
+    const bool degenerate = flag != c.flags.end() && flag->second == "degenerate_covariance";
+    std::string t = html_escape(key) + " = " + fmt("%.4g", c.params[q]) + " &plusmn; " +
+                    (degenerate ? fmt("%.2g", c.stderr_params[q]) + " <span class='flag'>(degenerate)</span>"
+                                : fmt("%.2g", c.stderr_params[q]));
+    if (!unit.empty() && unit != "-") t += " " + html_escape(unit);
+    if (flag != c.flags.end() && !degenerate) t += " <span class='flag'>(at its bound)</span>";
+    return t;
+}
+
+inline std::string verdict_words(const diagnosis_result& r, const html_options& o) {
     std::ostringstream w;
     const auto& d = r.findings;
     const auto& v = d.verdict;
@@ -285,16 +355,15 @@ inline std::string verdict_words(const diagnosis_result& r) {
       << fmt("%.0f", 100.0 * double(flagged) / double(std::max<std::size_t>(d.samples, 1)))
       << "% of the samples. The nominal model's held-out RMS is " << fmt("%.4g", d.nominal_rms) << " m/s against a noise sigma of "
       << fmt("%.3g", d.noise.sigma) << " m/s (gap " << fmt("%.4g", d.nominal_gap) << " m/s).</p>";
-    if (d.candidates.empty() || !d.candidates.front().usable) {
-        w << "<p><b>Unexplained:</b> no candidate could be fitted.</p>";
+    for (const auto& x : d.scale.warnings) w << "<div class='warn'><b>Scale:</b> " << html_escape(x) << "</div>";
+    const candidate_result* drawn = drawn_candidate(d);
+    if (!drawn) {
+        w << "<p><b>Unexplained:</b> no candidate could be fitted.</p><p class='small'>" << html_escape(v.reason) << "</p>";
         return w.str();
     }
-    const auto& b = d.candidates.front();
+    const auto& b = *drawn;
     std::string params;
-    const auto keys = b.spec.keys();
-    for (std::size_t q = 0; q < keys.size(); ++q)
-        params += (params.empty() ? "" : ", ") + html_escape(keys[q]) + " = " + fmt("%.4g", b.params[q]) + " &plusmn; " +
-                  fmt("%.2g", b.stderr_params[q]);
+    for (std::size_t q = 0; q < b.params.size(); ++q) params += (params.empty() ? "" : ", ") + param_html(b, q, o);
     if (v.status == verdict_status::explained)
         w << "<p><b>Explained</b> by <code>" << html_escape(join_ids(b.spec.ids())) << "</code> (" << params
           << "): it removes <b>" << fmt("%.0f", 100 * b.shrink) << "%</b> of the held-out gap (" << html_escape(method)
@@ -310,6 +379,13 @@ inline std::string verdict_words(const diagnosis_result& r) {
             w << (i ? ", " : "") << "<code>" << html_escape(join_ids(v.ambiguous_with[i])) << "</code>";
         w << ".</p>";
     }
+    if (v.residual_spans > 0)
+        w << "<div class='warn'><b>Incomplete explanation:</b> " << v.residual_spans
+          << " significant span(s) remain in the residual of this candidate: an effect outside the catalogue, or a "
+             "confound, is still missing.</div>";
+    if (v.candidate > 0)
+        w << "<div class='warn'><b>Not used:</b> better-ranked candidates have a parameter at its bound or a degenerate "
+             "covariance (see the table); a fit like that is a symptom, not a finding.</div>";
     w << "<p class='small'>" << html_escape(v.reason) << "</p>";
     return w.str();
 }
@@ -329,7 +405,8 @@ inline std::string verdict_words(const diagnosis_result& r) {
          "table{border-collapse:collapse;font-size:0.85em;margin:0.5em 0}td,th{border:1px solid #ccc;padding:3px 6px;"
          "text-align:right}td.l,th.l{text-align:left}tr.best{background:#fdeaea}.small{color:#555;font-size:0.85em}"
          "figure{margin:0.6em 0}figure svg{width:100%;height:auto}.verdict{background:#f5f7fa;border-left:4px solid "
-         "#d62728;padding:0.4em 1em}code{font-size:0.95em}</style></head><body>\n";
+         "#d62728;padding:0.4em 1em}code{font-size:0.95em}.warn{background:#fff4d6;border:2px solid #e0a800;"
+         "padding:0.5em 0.8em;margin:0.6em 0;font-size:1.0em}.flag{color:#b00020;font-weight:bold}</style></head><body>\n";
     h << "<h1>" << html_escape(o.title) << "</h1>\n<p class='small'>data " << html_escape(d.source) << ": " << d.runs
       << " run(s), " << d.samples << " samples; nominal model mass " << fmt("%.6g", d.model.mass) << " kg, d "
       << fmt("%.6g", d.model.d) << ", l " << fmt("%.4g", d.model.l) << ", thrust factor "
@@ -337,8 +414,9 @@ inline std::string verdict_words(const diagnosis_result& r) {
     if (r.holdout)
         h << " (" << r.holdout->runs.size() << " run(s) of " << html_escape(r.holdout->source) << ", noise sigma "
           << fmt("%.3g", r.holdout->noise.sigma) << " m/s, nominal gap " << fmt("%.4g", r.holdout->nominal_gap) << " m/s)";
-    h << ".</p>\n";
-    h << "<h2>Verdict: " << html_escape(to_string(d.verdict.status)) << "</h2>\n<div class='verdict'>" << detail::verdict_words(r)
+    h << ". Every run's simulation starts within " << fmt("%.3g", d.band.n_sigma) << " noise sigmas (&plusmn; "
+      << fmt("%.2g", d.band.n_sigma * d.band.sigma) << " m/s) of its measured start.</p>\n";
+    h << "<h2>Verdict: " << html_escape(to_string(d.verdict.status)) << "</h2>\n<div class='verdict'>" << detail::verdict_words(r, o)
       << "</div>\n";
 
     h << "<h2>Runs</h2>\n";
@@ -372,8 +450,8 @@ inline std::string verdict_words(const diagnosis_result& r) {
         std::string params, runs;
         const auto keys = c.spec.keys();
         for (std::size_t q = 0; q < keys.size() && q < c.params.size(); ++q)
-            params += (params.empty() ? "" : "<br>") + html_escape(keys[q]) + " = " + fmt("%.4g", c.params[q]) +
-                      " &plusmn; " + fmt("%.2g", c.stderr_params[q]);
+            params += (params.empty() ? "" : "<br>") + detail::param_html(c, q, o);
+        if (!c.usable) params += (params.empty() ? "" : "<br>") + html_escape("unusable: " + c.unusable_reason);
         for (double r : c.heldout_run_rms) runs += (runs.empty() ? "" : ", ") + fmt("%.4f", r);
         h << "<tr" << (i == 0 ? " class='best'" : "") << "><td>" << i + 1 << "</td><td class='l'><code>"
           << html_escape(detail::join_ids(c.spec.ids())) << "</code></td><td class='l'>" << params << "</td><td>"
@@ -386,6 +464,27 @@ inline std::string verdict_words(const diagnosis_result& r) {
         h << "<td class='l'>" << w << "</td></tr>\n";
     }
     h << "</table>\n";
+    if (!r.refits.empty()) {
+        const auto& c = d.candidates[d.verdict.candidate];
+        const auto keys = c.spec.keys();
+        h << "<h2>Per-run refits</h2>\n<p class='small'><code>" << html_escape(detail::join_ids(c.spec.ids()))
+          << "</code> refitted on each run alone, beside the pooled fit: their spread, not the formal stderr, is the "
+             "uncertainty when the residual is model error.</p>\n<table><tr><th class='l'>run</th>";
+        for (const auto& k : keys) {
+            const auto u = parameter_unit(k, o.channel_units);
+            h << "<th>" << html_escape(k) << (u.empty() || u == "-" ? "" : " (" + html_escape(u) + ")") << "</th>";
+        }
+        h << "<th>fit RMS (m/s)</th></tr>\n<tr class='best'><td class='l'>pooled (all runs)</td>";
+        for (std::size_t q = 0; q < keys.size(); ++q) h << "<td>" << fmt("%.4g", c.params[q]) << "</td>";
+        h << "<td>" << fmt("%.4f", c.n ? std::sqrt(c.rss / double(c.n)) : NAN) << "</td></tr>\n";
+        for (const auto& f : r.refits) {
+            h << "<tr><td class='l'>" << html_escape(f.run) << "</td>";
+            for (std::size_t q = 0; q < keys.size(); ++q)
+                h << "<td>" << (f.usable && q < f.params.size() ? fmt("%.4g", f.params[q]) : "fit failed") << "</td>";
+            h << "<td>" << fmt("%.4f", f.rms) << "</td></tr>\n";
+        }
+        h << "</table>\n";
+    }
     if (!d.skipped.empty()) {
         h << "<p class='small'>Skipped: ";
         for (std::size_t i = 0; i < d.skipped.size(); ++i)

@@ -35,6 +35,9 @@ inline nlohmann::json candidate_json(const candidate_result& c) {
     j["heldout_in_sample"] = c.heldout_is_in_sample;
     j["fit_rms"] = number(c.n ? std::sqrt(c.rss / double(c.n)) : NAN);
     j["residual_spans"] = c.residual_spans;
+    j["flags"] = c.flags; // parameter key -> "at_bound" / "degenerate_covariance"
+    if (!c.usable) j["unusable_reason"] = c.unusable_reason;
+    j["u0"] = c.u0;
     return j;
 }
 } // namespace detail
@@ -56,6 +59,21 @@ inline nlohmann::json candidate_json(const candidate_result& c) {
     j["envelope_width_tol"] = number(d.width_tol);
     j["nominal"] = {{"rms", number(d.nominal_rms)}, {"gap", number(d.nominal_gap)},
                     {"u0", d.nominal.u0}, {"heldout_run_rms", d.nominal.heldout_run_rms}};
+    nlohmann::json starts = nlohmann::json::array();
+    for (std::size_t k = 0; k < d.band.measured.size(); ++k)
+        starts.push_back({{"run", d.band.runs[k]},
+                          {"measured", number(d.band.measured[k])}, {"band_lo", number(d.band.lo[k])},
+                          {"band_hi", number(d.band.hi[k])},
+                          {"nominal_u0", k < d.nominal.u0.size() ? number(d.nominal.u0[k]) : nullptr}});
+    j["initial_speed"] = {{"rule", sectan::message("each run's predicted first measurement (u0 plus output offsets) "
+                                                   "within ", d.band.n_sigma, " noise sigmas of the straight line "
+                                                   "through the run's first ", d.band.samples, " samples, at t0")},
+                          {"sigma", number(d.band.sigma)}, {"n_sigma", d.band.n_sigma}, {"runs", starts}};
+    const auto& sc = d.scale;
+    j["scale"] = {{"factor", sc.factor}, {"max_thrust", number(sc.max_thrust)}, {"terminal_speed", number(sc.terminal_speed)},
+                  {"max_speed", number(sc.max_speed)}, {"speed_ratio", number(sc.speed_ratio)},
+                  {"max_accel", number(sc.max_accel)}, {"accel_capacity", number(sc.accel_capacity)},
+                  {"accel_ratio", number(sc.accel_ratio)}, {"warnings", sc.warnings}};
     j["span_threshold"] = sectan::message("|moving mean of the gap outside the envelope| > ", opt.spans.z,
                                                   " standard deviations of that mean (AR(1) noise)");
     j["spans"] = nlohmann::json::array();
@@ -88,7 +106,7 @@ inline nlohmann::json candidate_json(const candidate_result& c) {
     const auto& v = d.verdict;
     j["verdict"] = {{"status", to_string(v.status)}, {"effects", v.effects}, {"params", v.params},
                     {"shrink", number(v.shrink)}, {"ambiguous_with", v.ambiguous_with}, {"residual_spans", v.residual_spans},
-                    {"reason", v.reason}};
+                    {"reason", v.reason}, {"candidate", v.candidate}};
     return j;
 }
 
@@ -122,6 +140,16 @@ inline nlohmann::json candidate_json(const candidate_result& c) {
     report["ambiguity_rule"] = {{"gap_tolerance", o.gap_tolerance}, {"min_correlation", o.min_correlation},
                                 {"rule", "held-out gaps within gap_tolerance (relative) and extra-force histories "
                                          "correlated >= min_correlation"}};
+    report["per_run_refits"] = nlohmann::json::array();
+    if (!r.refits.empty()) {
+        const auto keys = d.candidates[d.verdict.candidate].spec.keys();
+        for (const auto& f : r.refits) {
+            nlohmann::json p = nlohmann::json::object();
+            for (std::size_t q = 0; q < keys.size() && q < f.params.size(); ++q) p[keys[q]] = detail::number(f.params[q]);
+            report["per_run_refits"].push_back({{"run", f.run}, {"usable", f.usable}, {"params", p},
+                                                {"rms", detail::number(f.rms)}});
+        }
+    }
     report["heldout_method"] = r.heldout_method();
     if (r.holdout) report["holdout"] = to_json(*r.holdout);
     return report;

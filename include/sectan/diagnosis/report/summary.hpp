@@ -30,8 +30,12 @@ inline void print_summary(const diagnosis& d, std::ostream& out) {
         for (const auto& e : a) out << ' ' << e;
         out << '\n';
     }
+    for (const auto& w : d.scale.warnings) out << "warning: " << w << '\n';
     std::snprintf(buf, sizeof buf, "noise sigma %.4g m/s (white %.3g, AR(1) %.3g with phi %.2f); nominal held-out rms %.4g, gap %.4g m/s\n",
                   d.noise.sigma, d.noise.sigma_white, d.noise.sigma_ar, d.noise.phi, d.nominal_rms, d.nominal_gap);
+    out << buf;
+    std::snprintf(buf, sizeof buf, "initial speeds held within %.3g sigma (+-%.3g m/s) of each run's measured start\n",
+                  d.band.n_sigma, d.band.n_sigma * d.band.sigma);
     out << buf;
     out << "spans (" << d.spans.size() << "):\n";
     std::size_t shown = 0;
@@ -64,7 +68,9 @@ inline void print_summary(const diagnosis& d, std::ostream& out) {
         for (std::size_t q = 0; q < keys.size() && q < c.params.size(); ++q) {
             std::snprintf(buf, sizeof buf, " %s=%.4g+-%.2g", keys[q].c_str(), c.params[q], c.stderr_params[q]);
             out << buf;
+            if (auto f = c.flags.find(keys[q]); f != c.flags.end()) out << " [" << f->second << "]";
         }
+        if (!c.usable) out << " unusable: " << c.unusable_reason;
         out << '\n';
     }
     for (const auto& s : d.skipped) out << "  skipped " << s.id << ": " << s.reason << '\n';
