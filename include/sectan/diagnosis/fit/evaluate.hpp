@@ -6,8 +6,8 @@
 // A fold whose fit fails makes the candidate unusable (with the reason): scoring the held-out run
 // with the full fit's parameters would use parameters that saw it.
 //
-// Plausibility: a parameter at one of its physical bounds, or with a degenerate covariance (zero
-// or non-finite variance, or part of a null direction), is flagged; such a fit is a symptom, not
+// Plausibility: a parameter at one of its physical bounds, or with a degenerate covariance (zero,
+// non-finite or below 1e-9 relative standard error, or part of a null direction), is flagged; such a fit is a symptom, not
 // a finding, and the verdict (pipeline/verdict.hpp) never rests on it.
 #pragma once
 
@@ -65,7 +65,7 @@ using fold_fitter = std::function<fit_result(const nominal_model&, const trial_d
     for (std::size_t q = 0; q < keys.size() && q < theta.size(); ++q) {
         if (at(theta[q], lo[q]) || at(theta[q], hi[q])) flags[keys[q]] = "at_bound";
         else if ((q < cov_null.size() && cov_null[q]) || q >= stderr_theta.size() || !std::isfinite(stderr_theta[q]) ||
-                 !(stderr_theta[q] > 0))
+                 !(stderr_theta[q] > 1e-9 * std::abs(theta[q]))) // "+- 0": no parameter is known to 9 digits
             flags[keys[q]] = "degenerate_covariance";
     }
     return flags;

@@ -64,6 +64,8 @@ struct run_cost {
     const std::vector<effect_ptr>* effects;
     int substeps;
     std::size_t n_theta;
+    double mid = 0, half = 0; ///< banded start: y0 = mid + half*tanh(z), z the parameter
+    bool banded = false;
 
     template <class T>
     bool operator()(T const* const* params, T* residuals) const {
@@ -73,7 +75,9 @@ struct run_cost {
             active.push_back({e.get(), params[0] + off});
             off += e->size();
         }
-        T u0 = params[n_theta > 0 ? 1 : 0][0]; // the predicted measurement at t[0]...
+        using std::tanh;
+        const T& z = params[n_theta > 0 ? 1 : 0][0];
+        T u0 = banded ? mid + half * tanh(z) : z; // the predicted measurement at t[0]...
         for (const auto& a : active)
             if (a.e->has_output()) u0 -= a.e->output(a.p, *run, 0); // ...less the output offsets
         simulate_run<T>(*model, active, *run, u0, substeps, residuals);
@@ -151,15 +155,22 @@ namespace detail {
         if (!std::isnan(lo[k])) res.theta[k] = std::max(res.theta[k], lo[k]);
         if (!std::isnan(hi[k])) res.theta[k] = std::min(res.theta[k], hi[k]);
     }
-    // The start parameter is the predicted first measurement, clamped into the band.
+    // The start parameter is the predicted first measurement; in a band it is mid + half*tanh(z),
+    // smooth and unbounded (Ceres' box bounds made LM crawl along an active bound: 44 iterations
+    // instead of 5 on KVLCC2).
+    std::vector<double> mid(runs.size()), half(runs.size(), -1);
     for (std::size_t r = 0; r < runs.size(); ++r) {
         res.u0[r] += start_offset(spec, res.theta, data.runs[runs[r]]);
-        if (settings.band) res.u0[r] = std::clamp(res.u0[r], settings.band->lo[runs[r]], settings.band->hi[runs[r]]);
+        if (!settings.band) continue;
+        mid[r] = 0.5 * (settings.band->lo[runs[r]] + settings.band->hi[runs[r]]);
+        half[r] = 0.5 * (settings.band->hi[runs[r]] - settings.band->lo[runs[r]]);
+        res.u0[r] = half[r] > 0 ? std::atanh(std::clamp((res.u0[r] - mid[r]) / half[r], -0.99, 0.99)) : 0.0;
     }
     for (std::size_t r = 0; r < runs.size(); ++r) {
         const run_data& run = data.runs[runs[r]];
         auto* cost = new ceres::DynamicAutoDiffCostFunction<detail::run_cost, jet_stride>(
-            new detail::run_cost{&m, &run, &spec.effects, choose_substeps(m, run), p});
+            new detail::run_cost{&m, &run, &spec.effects, choose_substeps(m, run), p, mid[r], std::max(half[r], 0.0),
+                                 settings.band != nullptr});
         std::vector<double*> blocks;
         if (p > 0) {
             cost->AddParameterBlock(int(p));
@@ -169,10 +180,7 @@ namespace detail {
         blocks.push_back(&res.u0[r]);
         cost->SetNumResiduals(int(run.size()));
         problem.AddResidualBlock(cost, nullptr, blocks);
-        if (settings.band && settings.band->lo[runs[r]] < settings.band->hi[runs[r]]) {
-            problem.SetParameterLowerBound(&res.u0[r], 0, settings.band->lo[runs[r]]);
-            problem.SetParameterUpperBound(&res.u0[r], 0, settings.band->hi[runs[r]]);
-        } else if (settings.band)
+        if (settings.band && !(half[r] > 0))
             problem.SetParameterBlockConstant(&res.u0[r]); // zero noise: the start is the measurement
         res.n += run.size();
     }
@@ -197,7 +205,10 @@ namespace detail {
     res.usable = summary.IsSolutionUsable() && std::isfinite(summary.final_cost);
     res.rss = 2.0 * summary.final_cost;
     res.iterations = int(summary.iterations.size());
-    for (std::size_t r = 0; r < runs.size(); ++r) res.u0[r] -= start_offset(spec, res.theta, data.runs[runs[r]]);
+    for (std::size_t r = 0; r < runs.size(); ++r) {
+        if (settings.band) res.u0[r] = mid[r] + std::max(half[r], 0.0) * std::tanh(res.u0[r]);
+        res.u0[r] -= start_offset(spec, res.theta, data.runs[runs[r]]);
+    }
     if (settings.covariance && p > 0 && res.usable && !settings.fix_theta) {
         ceres::Covariance::Options co;
         co.algorithm_type = ceres::DENSE_SVD;

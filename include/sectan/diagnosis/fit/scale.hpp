@@ -82,7 +82,9 @@ inline std::string g3(double x) {
     if (s.accel_ratio > factor)
         s.warnings.push_back(sectan::message("measured |du/dt| up to ", g3(amax), " m/s^2 (run '", s.max_accel_run, "') is ",
                                              g3(s.accel_ratio), " times the largest the nominal model reaches, ",
-                                             "thrust_factor*T_max/mass = ", g3(s.accel_capacity), " m/s^2", why));
+                                             "thrust_factor*T_max/mass = ", g3(s.accel_capacity), " m/s^2 (warned beyond a factor ",
+                                             g3(factor), "): a force the model lacks, or the speed's unit or the "
+                                             "model's mass does not fit this data"));
     return s;
 }
 
