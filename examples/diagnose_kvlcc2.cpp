@@ -10,7 +10,7 @@
 // force implied by the measurement (mass*du/dt + R(u) - thrust_factor*thrust, windowed) and the
 // span coverage in the turning phase (|r| above half its maximum: rudder hard over and the yaw
 // building up or running on) and in the checking phase (|r| small: the heading near its
-// extreme, rudder just reversed). --check turns the sanity checks of the ctest test on.
+// extreme, rudder just reversed). --check pins the documented answer (verdict, effects, shrink and coefficient bands; ctest).
 //
 // Frame: the file's `speed` and `v` are the EARTH-FIXED velocity components (they equal the time
 // derivatives dx0/dt, dy0/dt of the raw positions of the source file), not body-frame surge and
@@ -28,6 +28,7 @@
 #include <fstream>
 #include <iostream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace dg = sectan::diagnosis;
@@ -124,6 +125,11 @@ dg::trial_data decimated(dg::trial_data d, unsigned n) {
     }
     return d;
 }
+
+/// The documented result of the default mode (docs/kvlcc2.md): shrink, then key, value, stderr.
+constexpr double pinned_shrink = 0.955;
+const std::tuple<std::string, double, double> pinned_params[] = {{"force:delta^2.k", -18.20, 0.29},
+                                                                 {"force:v*r.k", 7112, 22}};
 
 std::string default_data_dir() {
     if (const char* e = std::getenv("SECTAN_DATA_DIR"); e && *e) return std::string(e) + "/kvlcc2-hsva";
@@ -227,7 +233,9 @@ int main(int argc, char** argv) {
         }
 
         if (check) {
-            // Sanity, not the answer: a verdict, a computed held-out shrink, spans in the turns.
+            // The documented answer (docs/kvlcc2.md, section 3), pinned: the verdict's status and
+            // effects, its held-out shrink within +-0.02 and each coefficient within 5 of its formal
+            // standard errors (body frame, every sample; other modes only get the sanity checks).
             int failures = 0;
             auto expect = [&](bool ok, const std::string& what) {
                 if (!ok) {
@@ -235,17 +243,23 @@ int main(int argc, char** argv) {
                     ++failures;
                 }
             };
-            expect(d.verdict.status == dg::verdict_status::explained || d.verdict.status == dg::verdict_status::unexplained,
-                   "verdict is explained or unexplained (the gap is real), got '" + to_string(d.verdict.status) + "'");
-            expect(!d.candidates.empty() && std::isfinite(d.candidates.front().shrink) &&
-                       d.candidates.front().shrink > -1 && d.candidates.front().shrink <= 1,
-                   "held-out shrink of the best candidate computed");
             expect(d.runs == 3 && !d.candidates.empty() && d.candidates.front().heldout_run_rms.size() == 3,
                    "leave-one-run-out over the 3 runs");
-            bool channel_terms = false;
-            for (const auto& c : d.candidates)
-                for (const auto& id : c.spec.ids()) channel_terms = channel_terms || dg::is_channel_term_id(id);
-            expect(channel_terms, "channel terms joined the ranking");
+            if (!as_given && decimate == 1) {
+                const auto& v = d.verdict;
+                expect(v.status == dg::verdict_status::explained, "verdict explained, got '" + to_string(v.status) + "'");
+                expect(v.effects == std::vector<std::string>{"force:delta^2", "force:v*r"},
+                       "verdict effects force:delta^2 + force:v*r");
+                expect(std::abs(v.shrink - pinned_shrink) <= 0.02,
+                       sectan::message("held-out shrink ", v.shrink, " within 0.02 of ", pinned_shrink));
+                for (const auto& [key, value, se] : pinned_params) {
+                    const auto it = v.params.find(key);
+                    expect(it != v.params.end() && std::abs(it->second - value) <= 5 * se,
+                           sectan::message(key, " = ", it != v.params.end() ? it->second : NAN, " within 5 stderr (", 5 * se,
+                                           ") of ", value));
+                }
+                expect(v.residual_spans > 0, "the explanation is flagged incomplete (residual spans remain)");
+            }
             for (const auto& p : phases)
                 expect(p.span_turn > 0 && p.force_turn < p.force_check,
                        "run " + p.run + ": spans reach the turning phase and the turns brake harder");

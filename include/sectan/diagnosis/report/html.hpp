@@ -29,7 +29,7 @@ struct html_options {
     std::size_t max_plot_points = 2000; ///< per series; longer runs are thinned for drawing only
     double shade_below = 0.6;           ///< shade a run's gap spans only when they cover less of it
     double kilonewton_above = 1e4;      ///< forces drawn in kN from this magnitude (N)
-    std::map<std::string, std::string> channel_units; ///< channel name -> unit (coefficients, keys)
+    std::map<std::string, std::string> channel_units{}; ///< channel name -> unit (coefficients, keys)
 };
 
 /// One speed bin of the implied resistance, for the figure.
