@@ -261,7 +261,8 @@ inline gnuplot_figure run_figure(const diagnosis& d, const trial_data& data, std
     return f;
 }
 
-inline gnuplot_figure resistance_figure(const diagnosis& d, const trial_data& data, std::string& note) {
+inline gnuplot_figure resistance_figure(const diagnosis& d, const trial_data& data, std::string& note,
+                                        const html_options& o) {
     const nominal_model& m = d.model;
     std::vector<implied_bin> bins;
     if (!d.resistance.bins.empty()) {
@@ -284,8 +285,13 @@ inline gnuplot_figure resistance_figure(const diagnosis& d, const trial_data& da
     }
     std::ostringstream b;
     b.precision(7);
-    double lo = INFINITY, hi = -INFINITY;
-    for (const auto& x : bins) {
+    double lo = INFINITY, hi = -INFINITY, fmax = 0;
+    for (const auto& x : bins) fmax = std::max(fmax, std::abs(x.implied));
+    const bool kilo = fmax >= o.kilonewton_above;
+    const double div = kilo ? 1000.0 : 1.0;
+    const std::string unit = kilo ? "kN" : "N";
+    for (auto x : bins) {
+        x.implied /= div, x.stderr_implied /= div, x.model /= div;
         b << x.speed << ' ' << x.implied << ' ' << x.stderr_implied << ' ' << x.model << ' ' << x.implied - x.model
           << ' ' << (x.significant ? 1 : 0) << '\n';
         lo = std::min(lo, x.speed);
@@ -298,20 +304,22 @@ inline gnuplot_figure resistance_figure(const diagnosis& d, const trial_data& da
     f.data["bins.dat"] = b.str();
     std::ostringstream s;
     s.precision(8);
-    s << "set datafile missing 'nan'\nset grid lc rgb '#dddddd'\nset key top left opaque box font ',10'\n";
+    s << "set datafile missing 'nan'\nset grid lc rgb '#dddddd'\n";
+    s << "set key at screen 0.5, screen 0.90 center center horizontal font ',10' samplen 3\n"; // above the panel
     if (std::isfinite(lo)) {
         const double pad = std::max(0.05 * (hi - lo), 1e-3);
         s << "set xrange [" << lo - pad << ":" << hi + pad << "]\n";
     }
-    s << "d = " << m.d << "\nl = " << m.l << "\nR(x) = d*abs(x)**l\nset samples 200\n";
+    s << "d = " << m.d / div << "\nl = " << m.l << "\nR(x) = d*abs(x)**l\nset samples 200\n";
     s << "set multiplot title 'resistance against speed'\n";
     s << "set lmargin at screen 0.09\nset rmargin at screen 0.95\n";
-    s << "set tmargin at screen 0.92\nset bmargin at screen 0.50\nset format x ''\n";
-    s << "set ylabel 'resistance (N)'\n";
+    s << "set tmargin at screen 0.87\nset bmargin at screen 0.52\nset format x ''\n";
+    s << "set ylabel " << gnuplot_text("resistance (" + unit + ")") << "\n";
     s << "plot R(x) w l lw 2 lc rgb '#1f77b4' t " << gnuplot_text("model d*u^l, d = " + fmt("%.4g", m.d) + ", l = " + fmt("%.3g", m.l))
       << ", 'bins.dat' u 1:2:3 w yerrorbars pt 7 ps 0.7 lc rgb '#d62728' t 'implied (bin mean +- stderr)'\n";
-    s << "set tmargin at screen 0.46\nset bmargin at screen 0.10\nset format x '%g'\nset xlabel 'speed (m/s)'\n";
-    s << "set ylabel 'residual implied - model (N)'\nset key top left opaque box font ',10'\n";
+    s << "set tmargin at screen 0.43\nset bmargin at screen 0.10\nset format x '%g'\nset xlabel 'speed (m/s)'\n";
+    s << "set ylabel " << gnuplot_text("residual implied - model (" + unit + ")") << "\n";
+    s << "set key at screen 0.5, screen 0.47 center center horizontal font ',10' samplen 3\n";
     s << "plot 0 w l lc rgb '#888888' notitle, 'bins.dat' u 1:5:3 w yerrorbars pt 7 ps 0.7 lc rgb '#d62728' t 'residual', "
       << "'' u 1:($6 > 0 ? $5 : 1/0) w p pt 6 ps 1.6 lc rgb '#000000' t 'significant (> 4 stderr)'\n";
     s << "unset multiplot\n";
@@ -439,7 +447,7 @@ inline std::string verdict_words(const diagnosis_result& r, const html_options& 
     }
 
     std::string note;
-    h << "<h2>Resistance</h2>\n<figure id='resistance'>" << render_svg(detail::resistance_figure(d, data, note))
+    h << "<h2>Resistance</h2>\n<figure id='resistance'>" << render_svg(detail::resistance_figure(d, data, note, o))
       << "</figure>\n<p class='small'>" << html_escape(note) << "</p>\n";
 
     h << "<h2>Candidates (best first)</h2>\n<table><tr><th>#</th><th class='l'>effects</th><th class='l'>parameters "
