@@ -6,9 +6,10 @@
 // A fold whose fit fails makes the candidate unusable (with the reason): scoring the held-out run
 // with the full fit's parameters would use parameters that saw it.
 //
-// Plausibility: a parameter at one of its physical bounds, or with a degenerate covariance (zero,
-// non-finite or below 1e-9 relative standard error, or part of a null direction), is flagged; such a fit is a symptom, not
-// a finding, and the verdict (pipeline/verdict.hpp) never rests on it.
+// Plausibility: a parameter at one of its physical bounds, or with a degenerate covariance (a
+// standard error zero, non-finite or below 1e-9 of the value, or a share in a null direction)
+// is flagged; such a fit is a symptom, not a finding, and the verdict (pipeline/verdict.hpp)
+// never rests on it.
 #pragma once
 
 #include <sectan/diagnosis/fit/fit.hpp>

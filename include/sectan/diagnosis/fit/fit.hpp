@@ -3,7 +3,7 @@
 // One residual block per run: the run's simulated measured speed minus the data, differentiated
 // by ceres::Jet through simulate_run. Parameter blocks: the effects' parameters (shared by every
 // run) and each run's start, a nuisance: the predicted *measurement* at the first sample (the
-// state u0 minus the output offsets, e.g. a sensor bias), so that fit_settings::band can hold it
+// state u0 plus the output offsets, e.g. a sensor bias), so that fit_settings::band can hold it
 // near the measured start (fit/start.hpp). Physical bounds go to Ceres; standard errors come
 // from ceres::Covariance (the caller scales them by the residual variance).
 #pragma once

@@ -119,9 +119,11 @@ inline void nominal_step(diagnosis& d, const nominal_model& m, const trial_data&
     }
     d.noise = estimate_noise(ts, res, skip);
     if (!(d.noise.sigma > 0)) d.noise = estimate_noise(ts, res); // every window near a change
+    // No noise estimate (runs shorter than the filter): the band takes the free fit's RMS instead.
+    double band_sigma = d.noise.sigma > 0 ? d.noise.sigma : d.nominal.heldout_rms;
     if (!(d.noise.sigma > 0)) d.noise.sigma = d.noise.sigma_white = 1e-12;
     // The nominal model starts where the ship was: its start held to the measured one.
-    d.band = make_start_band(data, d.noise.sigma, opt.start_sigmas);
+    d.band = make_start_band(data, band_sigma, opt.start_sigmas);
     const auto u0_free = d.nominal.u0;
     d.nominal = evaluate_candidate(m, data, {}, u0_free, d.noise, {}, &d.band); // BIC with the noise model
     if (!d.nominal.usable)
