@@ -64,7 +64,7 @@ struct run_cost {
     const std::vector<effect_ptr>* effects;
     int substeps;
     std::size_t n_theta;
-    double mid = 0, half = 0; ///< banded start: y0 = mid + half*tanh(z), z the parameter
+    double mid = 0, half = 0; ///< banded start: y0 = mid + half*sin(z), z the parameter
     bool banded = false;
 
     template <class T>
@@ -75,9 +75,9 @@ struct run_cost {
             active.push_back({e.get(), params[0] + off});
             off += e->size();
         }
-        using std::tanh;
+        using std::sin;
         const T& z = params[n_theta > 0 ? 1 : 0][0];
-        T u0 = banded ? mid + half * tanh(z) : z; // the predicted measurement at t[0]...
+        T u0 = banded ? mid + half * sin(z) : z; // the predicted measurement at t[0]...
         for (const auto& a : active)
             if (a.e->has_output()) u0 -= a.e->output(a.p, *run, 0); // ...less the output offsets
         simulate_run<T>(*model, active, *run, u0, substeps, residuals);
@@ -155,16 +155,16 @@ namespace detail {
         if (!std::isnan(lo[k])) res.theta[k] = std::max(res.theta[k], lo[k]);
         if (!std::isnan(hi[k])) res.theta[k] = std::min(res.theta[k], hi[k]);
     }
-    // The start parameter is the predicted first measurement; in a band it is mid + half*tanh(z),
+    // The start parameter is the predicted first measurement; in a band it is mid + half*sin(z),
     // smooth and unbounded (Ceres' box bounds made LM crawl along an active bound: 44 iterations
-    // instead of 5 on KVLCC2).
+    // instead of 5 on KVLCC2; a tanh saturates into a flat trap at the wrong edge, sin does not).
     std::vector<double> mid(runs.size()), half(runs.size(), -1);
     for (std::size_t r = 0; r < runs.size(); ++r) {
         res.u0[r] += start_offset(spec, res.theta, data.runs[runs[r]]);
         if (!settings.band) continue;
         mid[r] = 0.5 * (settings.band->lo[runs[r]] + settings.band->hi[runs[r]]);
         half[r] = 0.5 * (settings.band->hi[runs[r]] - settings.band->lo[runs[r]]);
-        res.u0[r] = half[r] > 0 ? std::atanh(std::clamp((res.u0[r] - mid[r]) / half[r], -0.99, 0.99)) : 0.0;
+        res.u0[r] = half[r] > 0 ? std::asin(std::clamp((res.u0[r] - mid[r]) / half[r], -1.0, 1.0)) : 0.0;
     }
     for (std::size_t r = 0; r < runs.size(); ++r) {
         const run_data& run = data.runs[runs[r]];
@@ -206,7 +206,7 @@ namespace detail {
     res.rss = 2.0 * summary.final_cost;
     res.iterations = int(summary.iterations.size());
     for (std::size_t r = 0; r < runs.size(); ++r) {
-        if (settings.band) res.u0[r] = mid[r] + std::max(half[r], 0.0) * std::tanh(res.u0[r]);
+        if (settings.band) res.u0[r] = mid[r] + std::max(half[r], 0.0) * std::sin(res.u0[r]);
         res.u0[r] -= start_offset(spec, res.theta, data.runs[runs[r]]);
     }
     if (settings.covariance && p > 0 && res.usable && !settings.fix_theta) {
