@@ -164,7 +164,7 @@ namespace detail {
         if (!settings.band) continue;
         mid[r] = 0.5 * (settings.band->lo[runs[r]] + settings.band->hi[runs[r]]);
         half[r] = 0.5 * (settings.band->hi[runs[r]] - settings.band->lo[runs[r]]);
-        res.u0[r] = half[r] > 0 ? std::asin(std::clamp((res.u0[r] - mid[r]) / half[r], -1.0, 1.0)) : 0.0;
+        res.u0[r] = half[r] > 0 ? std::asin(std::clamp((res.u0[r] - mid[r]) / half[r], -0.9, 0.9)) : 0.0;
     }
     for (std::size_t r = 0; r < runs.size(); ++r) {
         const run_data& run = data.runs[runs[r]];
