@@ -19,13 +19,8 @@ set_tests_properties(test_diagnosis_channels PROPERTIES
     ENVIRONMENT "SECTAN_HTML_OUT=${_out}/synthetic_report.html;SECTAN_CSV_OUT=${_out}"
     FIXTURES_SETUP diagnosis_synthetic_html)
 
-# The CLI flags of issue 7 (--channels, --holdout, --html, force:... ids), once sectan-diagnose
-# has them (tools/diagnose/main.cpp mentions --holdout).
-set(_cli_has_holdout "")
-if(EXISTS "${_root}/tools/diagnose/main.cpp")
-    file(STRINGS "${_root}/tools/diagnose/main.cpp" _cli_has_holdout REGEX "--holdout")
-endif()
-if(TARGET sectan-diagnose AND _cli_has_holdout)
+# The CLI flags of issue 7 (--channels, --holdout, --html, force:... ids).
+if(TARGET sectan-diagnose)
     set(_cli "${_root}/tests/diagnosis/cli_check.cmake")
     set(_diag $<TARGET_FILE:sectan-diagnose>)
     function(channel_cli name expect_rc expect_regex)
@@ -39,9 +34,23 @@ if(TARGET sectan-diagnose AND _cli_has_holdout)
         --holdout ${_out}/channel_holdout.csv --html ${_out}/cli_report.html --channels x,y --jobs 2)
     channel_cli(diagnosis_cli_bad_channel 1 "channel_train.csv: --channels names 'q', which is not a column" ${_diag}
         --data ${_out}/channel_train.csv --model ${_out}/channel_model.json --out ${_out}/x.json --channels x,q)
+    # --channels y,y is y once: no force:y*y, each term of y ranked once.
+    add_test(NAME diagnosis_cli_duplicate_channels COMMAND ${CMAKE_COMMAND} -DEXPECT_RC=0 "-DEXPECT=  force:y\\^2 +[0-9]"
+        "-DREJECT=force:y\\*y|  force:y\\^2 +[0-9].*  force:y\\^2 +[0-9]" -DWORK=${_out}
+        "-DCMD=${_diag}|--data|${_out}/channel_train.csv|--model|${_out}/channel_model.json|--out|${_out}/dup.json|--channels|y,y|--quiet|--jobs|2"
+        -P "${_cli}")
+    set_tests_properties(diagnosis_cli_duplicate_channels PROPERTIES LABELS diagnosis
+        FIXTURES_REQUIRED diagnosis_synthetic_html)
     channel_cli(diagnosis_cli_bad_term 1 "effect id 'force:x\\^0', column 9: exponent 0 outside 1..8" ${_diag}
         --data ${_out}/channel_train.csv --model ${_out}/channel_model.json --out ${_out}/x.json
         --effects force:x^0)
+    # Issue 14: one -999 m/s dropout in a copy of the KVLCC2 data is excluded; the verdict stays
+    # the clean data's (docs/kvlcc2.md section 5: force:v*delta, k = -361.4 N s/m).
+    add_test(NAME diagnosis_real_kvlcc2_dropout COMMAND ${CMAKE_COMMAND} -DDATA=${_kvlcc2} -DWORK=${_out} -DLINE=2001
+        -DDIAG=${_diag} "-DEXPECT=verdict: explained by force:v\\*delta force:v\\*delta.k=-361\\..*excluded +run Z_10_05 +t +99.950 speed +-999 "
+        -DEDIT=${_root}/tests/diagnosis/edit_csv.cmake -P "${CMAKE_CURRENT_SOURCE_DIR}/dropout_check.cmake")
+    set_tests_properties(diagnosis_real_kvlcc2_dropout PROPERTIES LABELS "real-data" TIMEOUT 900
+        SKIP_REGULAR_EXPRESSION "SKIPPED:")
     add_test(NAME diagnosis_browser_cli COMMAND ${CMAKE_COMMAND}
         -DHTML=${_out}/cli_report.html -DPNG=${_out}/cli_report.png -DFIGURES=4 -DWORK=${_out} -P "${_browser}")
     set_tests_properties(diagnosis_browser_cli PROPERTIES LABELS "diagnosis;browser" TIMEOUT 180
@@ -67,6 +76,16 @@ add_test(NAME diagnosis_real_kvlcc2 COMMAND ${_exe} "${_kvlcc2}" --check --jobs 
     --json "${_out}/kvlcc2_report.json" --html "${_out}/kvlcc2_report.html")
 set_tests_properties(diagnosis_real_kvlcc2 PROPERTIES LABELS "real-data" TIMEOUT 900
     SKIP_RETURN_CODE 77 FIXTURES_SETUP diagnosis_kvlcc2_html)
+
+# Its --json/--html go through check_outputs: refused before any work when one is an input. On a
+# stand-in folder (the real data is never at stake), which must come out unchanged.
+set(_fake "${_out}/fake_kvlcc2")
+file(WRITE "${_fake}/zigzag-dev.csv" "run,t,thrust,speed\n")
+file(WRITE "${_fake}/model.json" "{}\n")
+add_test(NAME diagnosis_kvlcc2_json_is_data COMMAND ${CMAKE_COMMAND} -DEXPECT_RC=1
+    "-DEXPECT=diagnose_kvlcc2: error: --json \\./zigzag-dev.csv: is the data file" -DKEEP=${_fake}/zigzag-dev.csv
+    -DWORK=${_fake} "-DCMD=${_exe}|${_fake}|--json|./zigzag-dev.csv" -P "${_root}/tests/diagnosis/cli_check.cmake")
+set_tests_properties(diagnosis_kvlcc2_json_is_data PROPERTIES LABELS diagnosis)
 
 add_test(NAME diagnosis_browser_kvlcc2 COMMAND ${CMAKE_COMMAND}
     -DHTML=${_out}/kvlcc2_report.html -DPNG=${_out}/kvlcc2_report.png -DFIGURES=4

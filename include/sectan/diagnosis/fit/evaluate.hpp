@@ -10,8 +10,12 @@
 // standard error zero, non-finite or below 1e-9 of the value, or a share in a null direction)
 // is flagged; such a fit is a symptom, not a finding, and the verdict (pipeline/verdict.hpp)
 // never rests on it.
+//
+// Long runs are fitted on their coarse copy first (fit/decimate.hpp), then refitted at full
+// resolution from there: the results are those of the full data.
 #pragma once
 
+#include <sectan/diagnosis/fit/decimate.hpp>
 #include <sectan/diagnosis/fit/fit.hpp>
 #include <sectan/diagnosis/data/noise.hpp>
 
@@ -86,6 +90,27 @@ struct skipped_effect {
     return r;
 }
 
+namespace detail {
+
+/// fit_candidate on the full data, started from the optimum on the coarse copy when there is one.
+inline fit_result fit_coarse_to_fine(const fold_fitter& fit, const nominal_model& m, const trial_data& data,
+                                     const trial_data* coarse, const std::vector<std::size_t>& runs,
+                                     const candidate_spec& spec, std::vector<double> theta0, std::vector<double> u0,
+                                     const fit_settings& settings) {
+    if (coarse) {
+        fit_settings s = settings;
+        s.covariance = false;
+        auto f = fit(m, *coarse, runs, spec, theta0, u0, s);
+        if (f.usable) {
+            theta0 = std::move(f.theta);
+            u0 = std::move(f.u0);
+        }
+    }
+    return fit(m, data, runs, spec, std::move(theta0), std::move(u0), settings);
+}
+
+} // namespace detail
+
 /// Fits and scores `spec`; `u0_start` are the nominal fit's initial speeds; `starts` replaces
 /// the effects' own starting points (e.g. a pair warm-started from its singles' fits); `band`
 /// bounds every run's start (fit/start.hpp); `fold_fit` fits the leave-one-run-out folds.
@@ -102,12 +127,28 @@ struct skipped_effect {
     fit_settings full;
     full.covariance = true;
     full.band = band;
+    fit_settings coarse_settings; // the coarse search: same start band, no covariance
+    coarse_settings.band = band;
+    const auto coarse = coarse_data(m, data);
+    const trial_data* cd = coarse ? &*coarse : nullptr;
+    const auto start_list = starts.empty() ? starting_points(spec, m, data) : starts;
     fit_result best;
     best.rss = std::numeric_limits<double>::infinity();
-    for (const auto& start : starts.empty() ? starting_points(spec, m, data) : starts) {
-        auto f = fit_candidate(m, data, runs, spec, start, u0_start, full);
-        if (f.usable && f.rss < best.rss) best = std::move(f);
+    if (cd) { // the best start on the coarse copy, refined at full resolution
+        fit_result c_best;
+        c_best.rss = best.rss;
+        for (const auto& start : start_list) {
+            auto f = fit_candidate(m, *cd, runs, spec, start, u0_start, coarse_settings);
+            if (f.usable && f.rss < c_best.rss) c_best = std::move(f);
+        }
+        if (std::isfinite(c_best.rss)) best = fit_candidate(m, data, runs, spec, c_best.theta, c_best.u0, full);
+        if (!best.usable) best.rss = std::numeric_limits<double>::infinity();
     }
+    if (!std::isfinite(best.rss))
+        for (const auto& start : start_list) {
+            auto f = fit_candidate(m, data, runs, spec, start, u0_start, full);
+            if (f.usable && f.rss < best.rss) best = std::move(f);
+        }
     if (!std::isfinite(best.rss)) { // no usable fit
         c.unusable_reason = "the fit on all runs failed (non-finite simulation from every starting point)";
         return c;
@@ -147,7 +188,7 @@ struct skipped_effect {
                 }
             fit_settings fold;
             fold.band = band;
-            auto f = fold_fit(m, data, train, spec, c.params, u0_train, fold);
+            auto f = detail::fit_coarse_to_fine(fold_fit, m, data, cd, train, spec, c.params, u0_train, fold);
             fit_result h;
             if (f.usable) {
                 fit_settings fixed = fold;

@@ -134,6 +134,11 @@ inline void nominal_step(diagnosis& d, const nominal_model& m, const trial_data&
     d.nominal_gap = gap_of(d.nominal_rms, d.noise.sigma);
     d.width_tol = d.noise.sigma / 100;
     for (std::size_t k = 0; k < data.runs.size(); ++k) {
+        if (!(d.nominal.u0[k] >= 0)) // else the envelope's solver fails with a message naming no run
+            throw sectan::input_error(sectan::message(
+                data.source, ": run '", data.runs[k].label, "': the nominal model reaches this run's speeds only from "
+                "an initial speed of ", detail::fmt_g(d.nominal.u0[k]), " m/s at its first sample: the model (mass ",
+                m.mass, ", d ", m.d, ", l ", m.l, ") does not match the data's scale; check the model file and the units of speed and thrust"));
         d.envelopes.push_back(nominal_envelope(m, data.runs[k], d.nominal.u0[k], d.width_tol));
         auto sp = find_spans(data.runs[k], k, d.envelopes[k].lower, d.envelopes[k].upper, d.noise, opt.spans);
         d.spans.insert(d.spans.end(), sp.begin(), sp.end());
@@ -141,12 +146,27 @@ inline void nominal_step(diagnosis& d, const nominal_model& m, const trial_data&
     d.resistance = resistance_residual(m, data);
 }
 
+/// Most pairs pair_specs() can form from n singles: each of the a = min(anchors, n) anchors
+/// with the n - 1 others, the a(a-1)/2 anchor-anchor pairs counted once.
+[[nodiscard]] inline std::size_t max_pairs(std::size_t n, std::size_t anchors) {
+    const std::size_t a = std::min(anchors, n);
+    return n ? a * (n - 1) - a * (a - 1) / 2 : 0;
+}
+
 /// Fits and scores candidate specs in parallel against d's current noise, reporting progress.
+/// The total is fixed at the start (singles and every pair that may be tried), so the progress
+/// never runs backwards; fits not needed after all are counted done by skip() and finish().
 class candidate_runner {
 public:
     candidate_runner(const nominal_model& m, const trial_data& data, const diagnose_options& opt, std::size_t total)
         : m_(m), data_(data), opt_(opt), total_(total) {}
-    void add_to_total(std::size_t n) { total_ += n; }
+    void skip(std::size_t n) {
+        if (!opt_.progress || n == 0) return;
+        std::lock_guard lock(mutex_);
+        done_ = std::min(total_, done_ + n);
+        opt_.progress(done_, total_);
+    }
+    void finish() { skip(total_ - done_); }
 
     /// `warm` (empty, or one per spec) replaces the effects' own starting points.
     std::vector<candidate_result> run(const diagnosis& d, const std::vector<candidate_spec>& specs,
@@ -262,7 +282,7 @@ inline std::string pair_rejection(const candidate_result& c, const candidate_res
     d.scale = check_scale(m, data, opt.scale_factor);
     nominal_step(d, m, data, opt);
 
-    candidate_runner runner(m, data, opt, usable.size());
+    candidate_runner runner(m, data, opt, usable.size() + (opt.pairs ? max_pairs(usable.size(), opt.pair_anchors) : 0));
     std::vector<candidate_spec> singles;
     for (const auto& e : usable) singles.push_back({{e}});
     auto results = runner.run(d, singles, {});
@@ -278,7 +298,7 @@ inline std::string pair_rejection(const candidate_result& c, const candidate_res
     if (opt.pairs && !results.empty() && !d.spans.empty() &&
         (results.front().shrink < opt.pair_trigger_shrink || results.front().residual_spans > 0)) {
         const auto [pairs, warm] = pair_specs(results, usable, opt.pair_anchors);
-        runner.add_to_total(pairs.size());
+        runner.skip(max_pairs(usable.size(), opt.pair_anchors) - pairs.size());
         auto pr = runner.run(d, pairs, warm);
         const candidate_result best_single = results.front();
         bool accepted = false;
@@ -296,6 +316,7 @@ inline std::string pair_rejection(const candidate_result& c, const candidate_res
         for (auto& c : results) score_gap(c, d);
         for (auto& r : d.rejected_pairs) score_gap(r.result, d);
     }
+    runner.finish();
     double best_bic = d.nominal.bic;
     for (const auto& c : results)
         if (c.usable) best_bic = std::min(best_bic, c.bic);

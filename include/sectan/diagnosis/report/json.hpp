@@ -3,12 +3,12 @@
 #pragma once
 
 #include <sectan/diagnosis/pipeline/run.hpp>
+#include <sectan/diagnosis/report/output.hpp>
 #include <sectan/error.hpp>
 
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <fstream>
 #include <string>
 
 namespace sectan::diagnosis {
@@ -150,16 +150,24 @@ inline nlohmann::json candidate_json(const candidate_result& c) {
                                                 {"rms", detail::number(f.rms)}});
         }
     }
+    report["excluded_samples"] = nlohmann::json::array();
+    for (const auto& e : r.screened.samples)
+        report["excluded_samples"].push_back({{"source", e.source}, {"run", e.run}, {"t", e.t}, {"t_file", e.t_file},
+                                              {"column", e.column}, {"value", detail::number(e.value)},
+                                              {"reason", e.reason}, {"action", r.screened.action(e)}});
+    report["excluded_count"] = r.screened.excluded();
+    report["outliers_kept"] = r.screened.kept;
+    report["run_time_offsets"] = nlohmann::json::object();
+    for (const auto& run : r.data.runs) report["run_time_offsets"][run.label] = run.t_offset;
     report["heldout_method"] = r.heldout_method();
     if (r.holdout) report["holdout"] = to_json(*r.holdout);
     return report;
 }
 
-/// Writes to_json(r) to `path` (indented), or throws input_error naming the path.
+/// Writes to_json(r) to `path` (indented) through write_file (report/output.hpp: a temporary
+/// renamed into place), or throws output_error naming the path.
 inline void write_report(const diagnosis_result& r, const std::string& path) {
-    std::ofstream f(path);
-    if (!f) throw sectan::input_error(path + ": cannot open for writing");
-    f << to_json(r).dump(2) << '\n';
+    write_file(path, to_json(r).dump(2) + '\n');
 }
 
 } // namespace sectan::diagnosis

@@ -11,6 +11,7 @@
 #include <sectan/cvode.hpp>
 #include <sectan/diagnosis/data/csv.hpp>
 #include <sectan/diagnosis/model/model.hpp>
+#include <sectan/diagnosis/report/output.hpp>
 #include <sectan/error.hpp>
 
 #include <algorithm>
@@ -242,10 +243,9 @@ struct truth_ship {
     return out;
 }
 
-/// Writes trial data as CSV (columns run,t,thrust,speed[,heading][,wind][,channels...]).
-inline void write_trial_csv(const trial_data& data, const std::string& path) {
-    std::ofstream f(path);
-    if (!f) throw sectan::input_error(path + ": cannot open for writing");
+/// Writes trial data as CSV (columns run,t,thrust,speed[,heading][,wind][,channels...]), times in
+/// the file's time base (t + t_offset).
+inline void write_trial_csv(const trial_data& data, std::ostream& f) {
     f << "run,t,thrust,speed";
     if (data.has_heading) f << ",heading";
     if (data.has_wind) f << ",wind";
@@ -255,7 +255,7 @@ inline void write_trial_csv(const trial_data& data, const std::string& path) {
     for (const auto& r : data.runs)
         for (std::size_t i = 0; i < r.size(); ++i) {
             f << r.label;
-            std::snprintf(buf, sizeof buf, ",%.6f,%.3f,%.6f", r.t[i], r.thrust[i], r.speed[i]);
+            std::snprintf(buf, sizeof buf, ",%.6f,%.3f,%.6f", r.t[i] + r.t_offset, r.thrust[i], r.speed[i]);
             f << buf;
             if (data.has_heading) {
                 std::snprintf(buf, sizeof buf, ",%.4f", r.heading[i]);
@@ -271,6 +271,11 @@ inline void write_trial_csv(const trial_data& data, const std::string& path) {
             }
             f << '\n';
         }
+}
+
+/// The same to `path` through write_file (report/output.hpp: a temporary renamed into place).
+inline void write_trial_csv(const trial_data& data, const std::string& path) {
+    write_files({output_file(path, [&](std::ostream& f) { write_trial_csv(data, f); })});
 }
 
 } // namespace sectan::diagnosis
