@@ -45,21 +45,9 @@ struct phase_stats {
 /// Implied extra force mass*du/dt + d*u^l - thrust_factor*thrust (window-mean thrust, local slope).
 std::vector<double> implied_extra_force(const dg::nominal_model& m, const dg::run_data& run, std::size_t half = 20) {
     std::vector<double> f(run.size(), NAN);
-    for (std::size_t i = half; i + half < run.size(); ++i) {
-        double st = 0, su = 0, sT = 0;
-        for (std::size_t j = i - half; j <= i + half; ++j) {
-            st += run.t[j];
-            su += run.speed[j];
-            sT += run.thrust[j];
-        }
-        const double n = double(2 * half + 1), tm = st / n, um = su / n;
-        double sxy = 0, sxx = 0;
-        for (std::size_t j = i - half; j <= i + half; ++j) {
-            sxy += (run.t[j] - tm) * (run.speed[j] - um);
-            sxx += (run.t[j] - tm) * (run.t[j] - tm);
-        }
-        f[i] = m.mass * sxy / sxx + m.d * std::pow(um, m.l) - m.thrust_factor * sT / n;
-    }
+    for (std::size_t i = half; i + half < run.size(); ++i)
+        if (const auto w = dg::centred_window(run, i, half))
+            f[i] = m.mass * w->slope + m.d * std::pow(w->speed, m.l) - m.thrust_factor * w->thrust;
     return f;
 }
 

@@ -64,8 +64,9 @@ if(TARGET sectan-diagnose AND TARGET sectan-synth)
         ${_diag} --data ${_data}/semicolon.csv --model ${_data}/model.json --out ${_w}/x.json)
     diagnosis_cli(diagnosis_cli_bad_quote 1 "error: .*bad_quote.csv:5:5: malformed quoted field" ${_diag}
         --data ${_data}/bad_quote.csv --model ${_data}/model.json --out ${_w}/x.json)
-    diagnosis_cli(diagnosis_cli_l_half 1
-        "error: .*lag.csv: run '1': the nominal model reaches this run's speeds only from an initial speed of -[0-9.]+ m/s"
+    # A model off the data's scale (l = 0.5 with the l = 2 coefficient): not a finding, warned.
+    diagnosis_cli(diagnosis_cli_l_half 0
+        "verdict: unexplained.*warning: measured speed up to [0-9.]+ m/s \\(run '[0-9]+'\\) is [0-9.e-]+ times the[ \n]+nominal model's terminal speed"
         ${_diag} --data ${_w}/lag.csv --model ${_data}/model_l05.json --out ${_w}/x.json --effects added_mass)
     # One dropout in the synthetic lag data: excluded and reported, same verdict; kept, refused.
     add_test(NAME diagnosis_cli_dropout_data COMMAND ${CMAKE_COMMAND} -DIN=${_w}/lag.csv -DOUT=${_w}/lag_dropout.csv

@@ -148,6 +148,47 @@ TEST_CASE("start: every run starts within the band around its measured start, th
     CHECK(j["initial_speed"]["n_sigma"] == 3.0);
 }
 
+TEST_CASE("start: a start whose free optimum lies outside its band ends on the band's edge, the rest refitted there") {
+    // A band above the true start: the constrained optimum is its lower edge, exactly (an active
+    // set; a smooth map such as mid + half*sin(z) stalls short of a stationary edge).
+    const nominal_model ship = synth_config{}.ship;
+    const auto s = small({{"resistance_scale", {{"s", 0.2}}}}, 45);
+    const candidate_spec spec{{catalogue().resolve("resistance_scale")}};
+    start_band band;
+    for (std::size_t k = 0; k < s.data.runs.size(); ++k) {
+        band.runs.push_back(s.data.runs[k].label);
+        band.measured.push_back(s.u0[k] + 0.15);
+        band.lo.push_back(s.u0[k] + 0.1);
+        band.hi.push_back(s.u0[k] + 0.2);
+    }
+    fit_settings banded;
+    banded.band = &band;
+    const std::vector<std::size_t> runs{0, 1};
+    const auto f = fit_candidate(ship, s.data, runs, spec, {0.0}, {band.measured[0], band.measured[1]}, banded);
+    REQUIRE(f.usable);
+    for (std::size_t r = 0; r < runs.size(); ++r) CHECK(f.u0[r] == band.lo[runs[r]]);
+    // The effect is refitted with the starts held there: no other s does better from those starts.
+    for (double ds : {-0.02, 0.02}) {
+        fit_settings none;
+        start_band point = band;
+        point.hi = point.lo;
+        none.band = &point;
+        none.fix_theta = true;
+        const auto g = fit_candidate(ship, s.data, runs, spec, {f.theta[0] + ds}, f.u0, none);
+        CHECK(g.rss > f.rss);
+    }
+    // With the band around the truth the start is free inside it and the truth is found.
+    const auto free_fit = fit_candidate(ship, s.data, runs, spec, {0.0}, {s.u0[0], s.u0[1]});
+    CHECK(free_fit.theta[0] == Approx(0.2).margin(0.02));
+}
+
+TEST_CASE("plausibility: a standard error a thousand times the value is a degenerate covariance") {
+    const candidate_spec spec{{catalogue().resolve("engine_lag")}};
+    CHECK(plausibility_flags(spec, {1.5e9}, {1.9e15}, {0}).at("engine_lag.tau") == "degenerate_covariance");
+    CHECK(plausibility_flags(spec, {2.0}, {0.5}, {0}).empty());
+    CHECK(plausibility_flags(spec, {2.0}, {0.0}, {0}).at("engine_lag.tau") == "degenerate_covariance");
+}
+
 TEST_CASE("leave-one-run-out: a failed fold makes the candidate unusable, never scored with leaked parameters") {
     const nominal_model ship = synth_config{}.ship;
     const auto s = small({{"thrust_scale", {{"eta", 0.9}}}}, 45);

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <sectan/diagnosis/data/csv.hpp>
+#include <sectan/diagnosis/data/window.hpp>
 #include <sectan/diagnosis/fit/solver_log.hpp>
 #include <sectan/diagnosis/model/channels.hpp>
 #include <sectan/diagnosis/model/model.hpp>

@@ -7,8 +7,8 @@
 // with the full fit's parameters would use parameters that saw it.
 //
 // Plausibility: a parameter at one of its physical bounds, or with a degenerate covariance (a
-// standard error zero, non-finite or below 1e-9 of the value, or a share in a null direction)
-// is flagged; such a fit is a symptom, not a finding, and the verdict (pipeline/verdict.hpp)
+// standard error zero, non-finite, below 1e-9 or above 1e3 times the value, or a share in a null
+// direction) is flagged; such a fit is a symptom, not a finding, and the verdict (pipeline/verdict.hpp)
 // never rests on it.
 //
 // Long runs are fitted on their coarse copy first (fit/decimate.hpp), then refitted at full
@@ -70,7 +70,8 @@ using fold_fitter = std::function<fit_result(const nominal_model&, const trial_d
     for (std::size_t q = 0; q < keys.size() && q < theta.size(); ++q) {
         if (at(theta[q], lo[q]) || at(theta[q], hi[q])) flags[keys[q]] = "at_bound";
         else if ((q < cov_null.size() && cov_null[q]) || q >= stderr_theta.size() || !std::isfinite(stderr_theta[q]) ||
-                 !(stderr_theta[q] > 1e-9 * std::abs(theta[q]))) // "+- 0": no parameter is known to 9 digits
+                 !(stderr_theta[q] > 1e-9 * std::abs(theta[q])) || // "+- 0": no parameter is known to 9 digits
+                 !(stderr_theta[q] <= 1e3 * std::abs(theta[q])))    // no information: e.g. a lag of 1.5e9 +- 1.9e15 s
             flags[keys[q]] = "degenerate_covariance";
     }
     return flags;

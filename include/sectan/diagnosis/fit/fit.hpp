@@ -64,8 +64,6 @@ struct run_cost {
     const std::vector<effect_ptr>* effects;
     int substeps;
     std::size_t n_theta;
-    double mid = 0, half = 0; ///< banded start: y0 = mid + half*sin(z), z the parameter
-    bool banded = false;
 
     template <class T>
     bool operator()(T const* const* params, T* residuals) const {
@@ -75,9 +73,7 @@ struct run_cost {
             active.push_back({e.get(), params[0] + off});
             off += e->size();
         }
-        using std::sin;
-        const T& z = params[n_theta > 0 ? 1 : 0][0];
-        T u0 = banded ? mid + half * sin(z) : z; // the predicted measurement at t[0]...
+        T u0 = params[n_theta > 0 ? 1 : 0][0]; // the predicted measurement at t[0]...
         for (const auto& a : active)
             if (a.e->has_output()) u0 -= a.e->output(a.p, *run, 0); // ...less the output offsets
         simulate_run<T>(*model, active, *run, u0, substeps, residuals);
@@ -155,22 +151,23 @@ namespace detail {
         if (!std::isnan(lo[k])) res.theta[k] = std::max(res.theta[k], lo[k]);
         if (!std::isnan(hi[k])) res.theta[k] = std::min(res.theta[k], hi[k]);
     }
-    // The start parameter is the predicted first measurement; in a band it is mid + half*sin(z),
-    // smooth and unbounded (Ceres' box bounds made LM crawl along an active bound: 44 iterations
-    // instead of 5 on KVLCC2; a tanh saturates into a flat trap at the wrong edge, sin does not).
-    std::vector<double> mid(runs.size()), half(runs.size(), -1);
+    // The start parameter is the predicted first measurement. A band holds it by an active set:
+    // the fit runs with every start free; a start that ends outside its band is fixed at the
+    // nearest edge and the fit repeated (each start is one number, so where the fit is locally
+    // convex the constrained optimum lies on that edge). Smooth maps were tried first: Ceres'
+    // box bounds made LM crawl along the active bound (44 iterations instead of 5 on KVLCC2), a
+    // tanh saturates into a flat trap at the wrong edge, and sin is stationary at the edges, so
+    // LM stopped short of the optimum there (per-run refits that did not move).
+    auto band_lo = [&](std::size_t r) { return settings.band->lo[runs[r]]; };
+    auto band_hi = [&](std::size_t r) { return settings.band->hi[runs[r]]; };
     for (std::size_t r = 0; r < runs.size(); ++r) {
         res.u0[r] += start_offset(spec, res.theta, data.runs[runs[r]]);
-        if (!settings.band) continue;
-        mid[r] = 0.5 * (settings.band->lo[runs[r]] + settings.band->hi[runs[r]]);
-        half[r] = 0.5 * (settings.band->hi[runs[r]] - settings.band->lo[runs[r]]);
-        res.u0[r] = half[r] > 0 ? std::asin(std::clamp((res.u0[r] - mid[r]) / half[r], -0.9, 0.9)) : 0.0;
+        if (settings.band) res.u0[r] = std::clamp(res.u0[r], band_lo(r), std::max(band_lo(r), band_hi(r)));
     }
     for (std::size_t r = 0; r < runs.size(); ++r) {
         const run_data& run = data.runs[runs[r]];
         auto* cost = new ceres::DynamicAutoDiffCostFunction<detail::run_cost, jet_stride>(
-            new detail::run_cost{&m, &run, &spec.effects, choose_substeps(m, run), p, mid[r], std::max(half[r], 0.0),
-                                 settings.band != nullptr});
+            new detail::run_cost{&m, &run, &spec.effects, choose_substeps(m, run), p});
         std::vector<double*> blocks;
         if (p > 0) {
             cost->AddParameterBlock(int(p));
@@ -180,7 +177,7 @@ namespace detail {
         blocks.push_back(&res.u0[r]);
         cost->SetNumResiduals(int(run.size()));
         problem.AddResidualBlock(cost, nullptr, blocks);
-        if (settings.band && !(half[r] > 0))
+        if (settings.band && !(band_hi(r) > band_lo(r)))
             problem.SetParameterBlockConstant(&res.u0[r]); // zero noise: the start is the measurement
         res.n += run.size();
     }
@@ -202,13 +199,25 @@ namespace detail {
     so.minimizer_progress_to_stdout = false;
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
+    res.iterations = int(summary.iterations.size());
+    // The active set: at most one more solve per run (a fixed start is never released).
+    for (std::size_t round = 0; settings.band && round < runs.size() && summary.IsSolutionUsable(); ++round) {
+        bool moved = false;
+        for (std::size_t r = 0; r < runs.size(); ++r) {
+            if (problem.IsParameterBlockConstant(&res.u0[r])) continue;
+            const double edge = std::clamp(res.u0[r], band_lo(r), band_hi(r));
+            if (edge == res.u0[r]) continue;
+            res.u0[r] = edge;
+            problem.SetParameterBlockConstant(&res.u0[r]);
+            moved = true;
+        }
+        if (!moved) break;
+        ceres::Solve(so, &problem, &summary);
+        res.iterations += int(summary.iterations.size());
+    }
     res.usable = summary.IsSolutionUsable() && std::isfinite(summary.final_cost);
     res.rss = 2.0 * summary.final_cost;
-    res.iterations = int(summary.iterations.size());
-    for (std::size_t r = 0; r < runs.size(); ++r) {
-        if (settings.band) res.u0[r] = mid[r] + std::max(half[r], 0.0) * std::sin(res.u0[r]);
-        res.u0[r] -= start_offset(spec, res.theta, data.runs[runs[r]]);
-    }
+    for (std::size_t r = 0; r < runs.size(); ++r) res.u0[r] -= start_offset(spec, res.theta, data.runs[runs[r]]);
     if (settings.covariance && p > 0 && res.usable && !settings.fix_theta) {
         ceres::Covariance::Options co;
         co.algorithm_type = ceres::DENSE_SVD;

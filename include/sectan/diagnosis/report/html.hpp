@@ -8,6 +8,7 @@
 // no scripts, no external files, so the page opens anywhere.
 #pragma once
 
+#include <sectan/diagnosis/data/window.hpp>
 #include <sectan/diagnosis/fit/ambiguity.hpp>
 #include <sectan/diagnosis/pipeline/run.hpp>
 #include <sectan/diagnosis/report/gnuplot.hpp>
@@ -50,21 +51,10 @@ struct implied_bin {
     for (const auto& run : data.runs) {
         if (run.size() < 2 * half + 1) continue;
         for (std::size_t i = half; i + half < run.size(); ++i) {
-            double st = 0, su = 0, sT = 0;
-            for (std::size_t j = i - half; j <= i + half; ++j) {
-                st += run.t[j];
-                su += run.speed[j];
-                sT += run.thrust[j];
-            }
-            const double n = double(2 * half + 1), tm = st / n, um = su / n;
-            double sxy = 0, sxx = 0;
-            for (std::size_t j = i - half; j <= i + half; ++j) {
-                sxy += (run.t[j] - tm) * (run.speed[j] - um);
-                sxx += (run.t[j] - tm) * (run.t[j] - tm);
-            }
-            if (!(sxx > 0) || um <= 0) continue;
-            us.push_back(um);
-            rs.push_back(m.thrust_factor * sT / n - m.mass * sxy / sxx);
+            const auto w = centred_window(run, i, half);
+            if (!w || w->speed <= 0) continue;
+            us.push_back(w->speed);
+            rs.push_back(m.thrust_factor * w->thrust - m.mass * w->slope);
         }
     }
     std::vector<implied_bin> bins;
