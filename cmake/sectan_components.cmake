@@ -43,6 +43,7 @@ macro(sectan_add_diagnosis_component)
     # libcsv (Debian libcsv-dev) splits the trial CSV; it ships no CMake config.
     find_path(SECTAN_LIBCSV_INCLUDE_DIR csv.h)
     find_library(SECTAN_LIBCSV_LIBRARY NAMES csv)
+    find_package(muparser QUIET) # --derive expressions (Debian libmuparser-dev)
     if(NOT TARGET sectan_cvode)
         message(WARNING "sectan: sectan::diagnosis needs sectan::cvode (SUNDIALS); skipped")
     elseif(NOT Ceres_FOUND)
@@ -51,12 +52,14 @@ macro(sectan_add_diagnosis_component)
         message(WARNING "sectan: nlohmann_json not found (Debian: nlohmann-json3-dev); sectan::diagnosis skipped")
     elseif(NOT SECTAN_LIBCSV_INCLUDE_DIR OR NOT SECTAN_LIBCSV_LIBRARY)
         message(WARNING "sectan: libcsv not found (Debian: libcsv-dev); sectan::diagnosis skipped")
+    elseif(NOT TARGET muparser::muparser)
+        message(WARNING "sectan: muparser not found (Debian: libmuparser-dev); sectan::diagnosis skipped")
     else()
         add_library(sectan_diagnosis INTERFACE)
         add_library(sectan::diagnosis ALIAS sectan_diagnosis)
         set_target_properties(sectan_diagnosis PROPERTIES EXPORT_NAME diagnosis)
         target_link_libraries(sectan_diagnosis INTERFACE
-            sectan::sectan sectan::cvode Ceres::ceres nlohmann_json::nlohmann_json
+            sectan::sectan sectan::cvode Ceres::ceres nlohmann_json::nlohmann_json muparser::muparser
             $<BUILD_INTERFACE:${SECTAN_LIBCSV_LIBRARY}> $<INSTALL_INTERFACE:csv>)
         target_include_directories(sectan_diagnosis SYSTEM INTERFACE $<BUILD_INTERFACE:${SECTAN_LIBCSV_INCLUDE_DIR}>)
         message(STATUS "sectan: sectan::diagnosis enabled (Ceres ${Ceres_VERSION})")

@@ -11,6 +11,7 @@ packages=(
     libbenchmark-dev                    # bench/
     libceres-dev nlohmann-json3-dev libcli11-dev  # sectan::diagnosis and the tools
     libcsv-dev                          # sectan::diagnosis: the trial CSV reader
+    libmuparser-dev                     # sectan::diagnosis: --derive expressions
     gnuplot-nox                         # figures
     chromium                            # browser test of the HTML report
     python3-venv python3-dev            # the Python package (scripts/python-test.sh, pip install .)

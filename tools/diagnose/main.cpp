@@ -36,6 +36,14 @@ int main(int argc, char** argv) {
     app.add_flag("--keep-outliers", keep_outliers,
                  "keep the samples the screening finds (dropouts, spikes, frozen sensor, gaps); report them only");
     app.add_flag("--quiet", quiet, "no progress on stderr (errors only)");
+    std::vector<std::string> derive;
+    std::string speed = "speed";
+    app.add_option("--derive", derive,
+                   "NAME=EXPR: add a computed column to every run, before anything else (repeatable, in order; "
+                   "e.g. u_b=speed*cos(heading deg)+v*sin(heading deg))")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    app.add_option("--speed", speed, "the column the surge model uses as speed (e.g. a derived one)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -46,6 +54,13 @@ int main(int argc, char** argv) {
         // Outputs first: a clash or an unwritable folder fails before any work, nothing written.
         dg::check_outputs({{"--out", out_path}, {"--html", html_path}},
                           {{"--data", data_path}, {"--model", model_path}, {"--holdout", holdout_path}});
+        std::vector<dg::derived_column> derived; // syntax errors before any work
+        for (const auto& d : derive) derived.push_back(dg::parse_derive(d));
+        auto columns = [&](dg::trial_data t) {
+            dg::derive_columns(t, derived);
+            dg::select_speed(t, speed);
+            return t;
+        };
         dg::channel_term_options terms;
         terms.channels = sectan_diagnose::split_list(channels);
         dg::diagnosis_options opt;
@@ -58,11 +73,11 @@ int main(int argc, char** argv) {
         opt.jobs = jobs;
         opt.keep_outliers = keep_outliers;
         const auto model = dg::read_model(model_path);
-        const auto data = dg::read_trial_csv(data_path);
+        const auto data = columns(dg::read_trial_csv(data_path));
         (void)dg::term_channels(data, terms); // unknown --channels fail before any work
         for (const auto& id : opt.effects) // and force:... ids naming no column
             if (dg::is_channel_term_id(id)) dg::check_term_columns(data, id);
-        if (!holdout_path.empty()) opt.holdout = dg::read_trial_csv(holdout_path);
+        if (!holdout_path.empty()) opt.holdout = columns(dg::read_trial_csv(holdout_path));
         const bool bar = isatty(STDERR_FILENO);
         if (!quiet) opt.progress = bar ? decltype(opt.progress)(sectan_diagnose::progress_bar{})
                                        : decltype(opt.progress)(sectan_diagnose::progress_lines{});

@@ -1,6 +1,6 @@
 // sectan::diagnosis, all of it but the test-data generator (testing/synth.hpp): the pipeline
 // run_diagnosis() and its reports. Layers, each including only those before it:
-//   data/      trial CSV, named columns, noise estimate
+//   data/      trial CSV, named columns, derived columns, noise estimate
 //   model/     nominal model, effects and channel terms, simulation, nominal envelope
 //   fit/       Ceres fits, scoring, gap spans, resistance view, hold-out, ambiguity
 //   pipeline/  options, diagnose() (leave-one-run-out stage), verdict, run_diagnosis()
@@ -8,6 +8,7 @@
 #pragma once
 
 #include <sectan/diagnosis/data/csv.hpp>
+#include <sectan/diagnosis/data/derive.hpp>
 #include <sectan/diagnosis/fit/solver_log.hpp>
 #include <sectan/diagnosis/model/channels.hpp>
 #include <sectan/diagnosis/model/model.hpp>

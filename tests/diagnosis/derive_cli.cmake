@@ -1,0 +1,29 @@
+# CLI tests of --derive / --speed (data/derive.hpp), included by CMakeLists.txt inside its CLI
+# block (diagnosis_cli, _diag, _data, _w defined there): every error with exit code and message.
+set(_frames --data ${_data}/frames.csv --model ${_data}/model.json --out ${_w}/x.json)
+diagnosis_cli(diagnosis_cli_derive_unknown_column 1
+    "^sectan-diagnose: error: .*frames.csv: --derive 'u_b=speed\\*cos\\(headin deg\\)', column 15: unknown column 'headin' \\(columns: t, thrust, speed, heading, v, r\\)\n$"
+    ${_diag} ${_frames} --derive "u_b=speed*cos(headin deg)")
+diagnosis_cli(diagnosis_cli_derive_syntax 1
+    "^sectan-diagnose: error: --derive 'u_b=speed\\*cos\\(heading deg', column 26: missing '\\)'\n$"
+    ${_diag} ${_frames} --derive "u_b=speed*cos(heading deg")
+diagnosis_cli(diagnosis_cli_derive_deg_call 1
+    "^sectan-diagnose: error: --derive 'x=deg\\(heading\\)', column 3: 'deg' is a postfix operator, not a function"
+    ${_diag} ${_frames} --derive "x=deg(heading)")
+diagnosis_cli(diagnosis_cli_derive_clash 1
+    "^sectan-diagnose: error: .*frames.csv: --derive 'v=speed\\*2': 'v' is already a column; name the derived column differently"
+    ${_diag} ${_frames} --derive "v=speed*2")
+diagnosis_cli(diagnosis_cli_derive_not_finite 1
+    "^sectan-diagnose: error: .*frames.csv: --derive 's=sqrt\\(v\\)': run 'Z', sample 8 \\(t = 0.35 s run-local, 100.35 s in the file\\): the result -?nan is not finite \\(v = -0.01\\)\n$"
+    ${_diag} ${_frames} --derive "s=sqrt(v)")
+diagnosis_cli(diagnosis_cli_derive_later_uses_earlier 1
+    "^sectan-diagnose: error: .*frames.csv: --derive 'b=1/a': run 'Z', sample 1 .*: the result inf is not finite \\(a = 0\\)\n$"
+    ${_diag} ${_frames} --derive "a=v-0.2" --derive "b=1/a")
+diagnosis_cli(diagnosis_cli_speed_unknown 1
+    "^sectan-diagnose: error: .*frames.csv: --speed 'u_b' is not a channel of the data \\(channels: v, r; derive one with --derive NAME=EXPR\\)\n$"
+    ${_diag} ${_frames} --speed u_b)
+# knots and back: the speed the model fits is a derived column, the verdict that of the file's.
+diagnosis_cli(diagnosis_cli_derive_speed 0 "verdict: explained by engine_lag engine_lag.tau=14.9" ${_diag}
+    --data ${_w}/lag.csv --model ${_w}/model.json --out ${_w}/lag_derived.json --jobs 2 --quiet
+    --derive "kn=speed*3600/1852" --derive "u=kn*1852/3600" --speed u)
+set_tests_properties(diagnosis_cli_derive_speed PROPERTIES DEPENDS diagnosis_cli_synth)
