@@ -8,6 +8,7 @@ sectan_add_test(test_diagnosis_screen SOURCES test_screen.cpp LIBRARIES sectan::
 sectan_add_test(test_diagnosis_decimate SOURCES test_decimate.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_output SOURCES test_output.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_derive SOURCES test_derive.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
+sectan_add_test(test_diagnosis_model_out SOURCES test_model_out.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_blind SOURCES test_blind.cpp LIBRARIES sectan::diagnosis
     LABELS diagnosis blind TIMEOUT 1200)
 set_tests_properties(test_diagnosis_blind PROPERTIES
@@ -137,7 +138,7 @@ if(TARGET sectan-diagnose AND TARGET sectan-synth)
     diagnosis_cli_files(diagnosis_cli_progress_lines RC 0 EXPECT "progress: 1/[0-9]+ fits, [0-9]+ s elapsed"
         REJECT "InitGoogleLogging" CMD ${_run} --out ${_w}/progress.json)
     diagnosis_cli_files(diagnosis_cli_quiet RC 0 EXPECT "^$" CMD ${_run} --out ${_w}/quiet.json --quiet)
-    include("${CMAKE_CURRENT_SOURCE_DIR}/derive_cli.cmake")
+    include("${CMAKE_CURRENT_SOURCE_DIR}/cli_derive_model_out.cmake")
 endif()
 
 # The CSV reader's fuzz target (libFuzzer with clang; a replay driver otherwise).

@@ -44,6 +44,9 @@ int main(int argc, char** argv) {
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     app.add_option("--speed", speed, "the column the surge model uses as speed (e.g. a derived one)");
+    std::string model_out;
+    app.add_option("--model-out", model_out,
+                   "recalibrated model to write (JSON schema sectan.surge_model/1: nominal plus the verdict's effects)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -52,7 +55,7 @@ int main(int argc, char** argv) {
     try {
         dg::silence_solver_log(); // failed fits are reported in the diagnosis' own words
         // Outputs first: a clash or an unwritable folder fails before any work, nothing written.
-        dg::check_outputs({{"--out", out_path}, {"--html", html_path}},
+        dg::check_outputs({{"--out", out_path}, {"--html", html_path}, {"--model-out", model_out}},
                           {{"--data", data_path}, {"--model", model_path}, {"--holdout", holdout_path}});
         std::vector<dg::derived_column> derived; // syntax errors before any work
         for (const auto& d : derive) derived.push_back(dg::parse_derive(d));
@@ -86,6 +89,8 @@ int main(int argc, char** argv) {
         std::vector<dg::output_file> files{{out_path, dg::to_json(result).dump(2) + '\n'}};
         if (!html_path.empty())
             files.emplace_back(html_path, dg::html_report(result, {.title = "sectan-diagnose: " + data_path}));
+        if (!model_out.empty())
+            files.emplace_back(model_out, dg::surge_model_text(dg::recalibrated_model(result, {derive, speed})));
         dg::write_files(files); // all, or none (the old files stay)
         dg::print_summary(result, std::cout);
     } catch (const std::exception& e) {

@@ -51,9 +51,11 @@ struct nominal_model {
     return m;
 }
 
-/// Reads and validates a model file. A key given twice in one object is an error (nlohmann
-/// would keep the last one silently): a parser callback tracks the keys of each open object.
-[[nodiscard]] inline nominal_model read_model(const std::string& path) {
+namespace detail {
+
+/// Parses a JSON file. A key given twice in one object is an error (nlohmann would keep the
+/// last one silently): a parser callback tracks the keys of each open object.
+[[nodiscard]] inline nlohmann::json read_json_file(const std::string& path) {
     std::ifstream in(path);
     if (!in) throw sectan::input_error(path + ": cannot open file");
     std::vector<std::set<std::string>> open_objects;
@@ -76,8 +78,13 @@ struct nominal_model {
     }
     if (!duplicate.empty())
         throw sectan::input_error(path + ": key '" + duplicate + "' appears twice in one object; give each field once");
-    return parse_model(j, path);
+    return j;
 }
+
+} // namespace detail
+
+/// Reads and validates a model file (a key given twice in one object is an error).
+[[nodiscard]] inline nominal_model read_model(const std::string& path) { return parse_model(detail::read_json_file(path), path); }
 
 [[nodiscard]] inline nlohmann::json to_json(const nominal_model& m) {
     return {{"mass", m.mass}, {"d", m.d}, {"l", m.l}, {"thrust_factor", m.thrust_factor}};

@@ -1,4 +1,4 @@
-# CLI tests of --derive / --speed (data/derive.hpp), included by CMakeLists.txt inside its CLI
+# CLI tests of --derive / --speed (data/derive.hpp) and --model-out (report/model_out.hpp), included by CMakeLists.txt inside its CLI
 # block (diagnosis_cli, _diag, _data, _w defined there): every error with exit code and message.
 set(_frames --data ${_data}/frames.csv --model ${_data}/model.json --out ${_w}/x.json)
 diagnosis_cli(diagnosis_cli_derive_unknown_column 1
@@ -27,3 +27,18 @@ diagnosis_cli(diagnosis_cli_derive_speed 0 "verdict: explained by engine_lag eng
     --data ${_w}/lag.csv --model ${_w}/model.json --out ${_w}/lag_derived.json --jobs 2 --quiet
     --derive "kn=speed*3600/1852" --derive "u=kn*1852/3600" --speed u)
 set_tests_properties(diagnosis_cli_derive_speed PROPERTIES DEPENDS diagnosis_cli_synth)
+
+# --model-out: the recalibrated model as "sectan.surge_model/1" (loader errors: test_diagnosis_model_out);
+# an output like the others: never an input, never another output, checked before any work.
+diagnosis_cli(diagnosis_cli_model_out 0 "verdict: explained by engine_lag" ${_diag} --data ${_w}/lag.csv
+    --model ${_w}/model.json --out ${_w}/lag_mo.json --model-out ${_w}/lag_recalibrated.json --jobs 2 --quiet)
+diagnosis_cli(diagnosis_cli_model_out_file 0
+    "\"effects\": \\[[^]]*\"id\": \"engine_lag\",[^]]*\"tau\": {[^}]*\"value\": 14\\.9.*\"schema\": \"sectan.surge_model/1\""
+    ${CMAKE_COMMAND} -E cat ${_w}/lag_recalibrated.json)
+set_tests_properties(diagnosis_cli_model_out PROPERTIES DEPENDS diagnosis_cli_synth)
+set_tests_properties(diagnosis_cli_model_out_file PROPERTIES DEPENDS diagnosis_cli_model_out)
+diagnosis_cli(diagnosis_cli_model_out_is_data 1
+    "^sectan-diagnose: error: --model-out .*frames.csv: is the --data file \\(.*frames.csv\\); name another output file"
+    ${_diag} ${_frames} --model-out ${_data}/frames.csv)
+diagnosis_cli(diagnosis_cli_model_out_is_out 1 "^sectan-diagnose: error: --model-out .*/x.json: is also the --out file"
+    ${_diag} ${_frames} --model-out ${_w}/x.json)

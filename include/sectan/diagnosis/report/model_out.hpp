@@ -1,0 +1,65 @@
+// sectan::diagnosis: the recalibrated model of a diagnosis (`--model-out`), as a
+// "sectan.surge_model/1" file (model/surge_file.hpp): the nominal model plus the verdict's
+// effects and channel terms with their fitted parameters and standard errors. A verdict that is
+// not `explained` exports the nominal model alone (its status says so in "verdict").
+#pragma once
+
+#include <sectan/diagnosis/model/surge_file.hpp>
+#include <sectan/diagnosis/pipeline/run.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace sectan::diagnosis {
+
+/// What the result does not hold: how the data's columns were made (`--derive`, `--speed`).
+struct model_out_info {
+    std::vector<std::string> derived; ///< the --derive texts, in order
+    std::string speed = "speed";      ///< the --speed column
+};
+
+[[nodiscard]] inline surge_model_file recalibrated_model(const diagnosis_result& r, const model_out_info& info = {}) {
+    const auto& d = r.findings;
+    surge_model_file m;
+    m.nominal = d.model;
+    const auto& v = r.verdict();
+    if (v.status == verdict_status::explained) {
+        const candidate_result* best = nullptr;
+        for (const auto& c : d.candidates) {
+            std::vector<std::string> ids;
+            for (const auto& e : c.spec.effects) ids.push_back(e->id());
+            if (ids == v.effects) {
+                best = &c;
+                break;
+            }
+        }
+        if (!best) throw sectan::invalid_argument("recalibrated_model: the verdict's candidate is not in the ranking");
+        std::size_t off = 0;
+        for (const auto& e : best->spec.effects) {
+            fitted_effect fe{e, {}, {}};
+            for (std::size_t q = 0; q < e->size(); ++q, ++off) {
+                fe.value.push_back(best->params.at(off));
+                fe.stderr_value.push_back(off < best->stderr_params.size() ? best->stderr_params[off] : std::nan(""));
+            }
+            m.effects.push_back(std::move(fe));
+        }
+    }
+    std::vector<effect_ptr> used;
+    for (const auto& fe : m.effects) used.push_back(fe.effect);
+    m.inputs = needed_inputs(used);
+    m.speed = info.speed;
+    m.derived = info.derived;
+    m.noise_sigma = d.noise.sigma;
+    m.source = d.source;
+    m.verdict = {{"status", to_string(v.status)}, {"effects", v.effects}, {"shrink", v.shrink},
+                 {"residual_spans", v.residual_spans}, {"reason", v.reason}, {"heldout_method", r.heldout_method()}};
+    return m;
+}
+
+/// The file's text (2-space JSON and a newline), for write_files.
+[[nodiscard]] inline std::string surge_model_text(const surge_model_file& m) { return to_json(m).dump(2) + '\n'; }
+
+} // namespace sectan::diagnosis
