@@ -23,14 +23,8 @@ trial_data kvlcc2_like() {
     return parse_trial_csv(text, "z.csv");
 }
 
-template <class F>
-std::string input_error_of(F f) {
-    try {
-        f();
-    } catch (const sectan::input_error& e) {
-        return e.what();
-    }
-    return "<no input_error>";
+std::string parse_error(const std::string& arg) {
+    return input_error_of([&] { (void)parse_derive(arg); });
 }
 
 std::string derive_error(const std::string& arg) {
@@ -99,23 +93,23 @@ TEST_CASE("bad --derive and --speed: one line naming the expression, the column,
     CHECK(derive_error("u_b=speed*cos(headin deg)") ==
           "z.csv: --derive 'u_b=speed*cos(headin deg)', column 15: unknown column 'headin' (columns: t, thrust, "
           "speed, heading, v, r, speed_kn)");
-    CHECK(input_error_of([] { (void)parse_derive("u_b=speed*cos(heading deg"); }) ==
+    CHECK(parse_error("u_b=speed*cos(heading deg") ==
           "--derive 'u_b=speed*cos(heading deg', column 26: missing ')'");
-    CHECK(input_error_of([] { (void)parse_derive("x=speed*"); }) ==
+    CHECK(parse_error("x=speed*") ==
           "--derive 'x=speed*', column 9: unexpected end of the expression");
-    CHECK(input_error_of([] { (void)parse_derive("x=3 4"); }) ==
+    CHECK(parse_error("x=3 4") ==
           "--derive 'x=3 4', column 5: unexpected value \"4\" found");
-    CHECK(input_error_of([] { (void)parse_derive("x=speed $ 2"); }) ==
+    CHECK(parse_error("x=speed $ 2") ==
           "--derive 'x=speed $ 2', column 9: unexpected '$'");
-    CHECK(input_error_of([] { (void)parse_derive("x=cos(deg(heading))"); }) ==
+    CHECK(parse_error("x=cos(deg(heading))") ==
           "--derive 'x=cos(deg(heading))', column 7: 'deg' is a postfix operator, not a function: write 'x deg' or "
           "'(x) deg', not 'deg(x)'");
-    CHECK(input_error_of([] { (void)parse_derive("speed*2"); }) ==
+    CHECK(parse_error("speed*2") ==
           "--derive 'speed*2': expected NAME=EXPR (e.g. u_b=speed*cos(heading deg))");
-    CHECK(input_error_of([] { (void)parse_derive("2x=speed"); }) ==
+    CHECK(parse_error("2x=speed") ==
           "--derive '2x=speed', column 1: the name '2x' must be a letter or '_' followed by letters, digits, '_'");
-    CHECK(input_error_of([] { (void)parse_derive("x="); }) == "--derive 'x=', column 3: empty expression");
-    CHECK(input_error_of([] { (void)parse_derive("x=x+1"); }) == "--derive 'x=x+1': 'x' is defined in terms of itself");
+    CHECK(parse_error("x=") == "--derive 'x=', column 3: empty expression");
+    CHECK(parse_error("x=x+1") == "--derive 'x=x+1': 'x' is defined in terms of itself");
     CHECK(derive_error("v=speed*2") ==
           "z.csv: --derive 'v=speed*2': 'v' is already a column; name the derived column differently (columns: t, "
           "thrust, speed, heading, v, r, speed_kn)");

@@ -18,16 +18,6 @@ std::string rows(const std::string& run, int n, double t0 = 0) {
     return s;
 }
 
-template <class F>
-std::string input_error_of(F f) {
-    try {
-        f();
-    } catch (const sectan::input_error& e) {
-        return e.what();
-    }
-    return "<no input_error>";
-}
-
 std::string csv_error(const std::string& text) {
     return input_error_of([&] { (void)parse_trial_csv(text, "f.csv"); });
 }

@@ -124,6 +124,18 @@ TEST_CASE("a written model reads back as written") {
     const auto again = parse_surge_model(to_json(m), "again");
     CHECK(to_json(again) == to_json(m));
     CHECK(to_json(m)["effects"][1]["params"]["k"]["stderr"].is_null());
+
+    // The columns a model was fitted on are rebuilt from its `derived` and `speed`.
+    auto derived = m;
+    derived.derived = {"kn=speed*3600/1852", "u=kn*1852/3600*2"};
+    derived.speed = "u";
+    synth_config cfg;
+    cfg.samples = 50;
+    cfg.runs = 1;
+    const auto data = synthesize(cfg).data;
+    const auto as_fitted = with_model_columns(data, parse_surge_model(to_json(derived), "derived"));
+    CHECK(as_fitted.runs[0].speed[7] == Approx(2 * data.runs[0].speed[7]).epsilon(1e-14));
+    CHECK(as_fitted.channel_names.back() == "kn");
 }
 
 TEST_CASE("the stepper bracket of an exported model holds the diagnosis' own RK4 simulation") {
@@ -143,6 +155,8 @@ TEST_CASE("the stepper bracket of an exported model holds the diagnosis' own RK4
         {{{"wind_drag", {300}}, {"force:heading*speed^2", {-0.5}}, {"force:wind", {1000}}, {"exponent_shift", {0.05}},
           {"thrust_scale", {0.9}}}},
         {{{"engine_lag", {6}}, {"time_delay", {4}}}},
+        {{{"engine_lag", {1}}}},     // past 600 lag times (t > 600 s): the cut, bounding forcing
+        {{{"wind_drag", {-100}}}},   // k < 0: the bounding forms swap where speed + wind changes sign
     };
     for (const auto& s : sets) {
         surge_model_file file;

@@ -56,7 +56,7 @@ inline bool is_ident_char(char c) { return is_ident_start(c) || (c >= '0' && c <
                                               d.expr_offset + pos_in_expr + 1, ": ", what));
 }
 
-/// A parser with the `deg` postfix operator; `factory` (optional) makes unknown names variables.
+/// Gives `p` the `deg` postfix operator and the expression (`deg(` refused with a hint).
 inline void setup_parser(mu::Parser& p, const derived_column& d) {
     p.DefinePostfixOprt("deg", deg_to_rad);
     // `deg(` is a call of a name muparser only knows as a postfix operator: say so.

@@ -19,9 +19,10 @@
 //   Without a lag z is piecewise constant; with one it is constant + exponential on each piece
 //   of constant T, given to the stepper exactly as forcing::constant + forcing::exponential in
 //   the steppers' time t - t0. Past 600 lag times from the run's start the exponential's
-//   amplitude would overflow; there z (monotone on the piece) is cut into 32 and the LOWER
-//   bound is stepped with the smaller end value, the UPPER bound (a second stepper) with the
-//   larger: by the comparison theorem (u' increases with the forcing) they still bracket u.
+//   amplitude would overflow; there z (monotone on the piece) is cut (so that the cuts widen
+//   the bracket by less than width_tol/10) and the LOWER bound is stepped with the smaller end
+//   value, the UPPER bound (a second stepper) with the larger: by the comparison theorem (u'
+//   increases with the forcing) they still bracket u.
 // The bracket is of this model with the inputs as given (in double, as any forcing); a speed-
 // dependent force of an effect not listed above is refused (invalid_argument naming it).
 #pragma once
@@ -139,7 +140,7 @@ public:
                             lo.st.step(piece_end - a, f0);
                             hi.st.step(piece_end - a, f0);
                         } else {
-                            step_with_lag(lo, hi, f0, tc, z, a - t0, piece_end - a);
+                            step_with_lag(lo, hi, f0, tc, z, a - t0, piece_end - a, o.width_tol.value_or(1e-4));
                         }
                     }
                     if (piece_end >= b - 1e-12) break;
@@ -175,7 +176,8 @@ private:
     };
 
     /// A piece of constant T under the lag: z = tc + (z_a - tc) e^{-(t - a)/lag}.
-    void step_with_lag(bound& lo, bound& hi, double f0, double tc, double& z, double a_local, double h) const {
+    void step_with_lag(bound& lo, bound& hi, double f0, double tc, double& z, double a_local, double h,
+                       double width_tol) const {
         const double k = ship_->force_per_thrust() * coeff_.thrust_gain;
         if (a_local / coeff_.lag < 600) {
             // exact: constant + exponential in the steppers' time (amplitude finite here)
@@ -187,22 +189,27 @@ private:
             z = tc + (z - tc) * std::exp(-h / coeff_.lag);
             return;
         }
-        // later in a long run: z is monotone on the piece; each of 32 cuts steps the lower bound
-        // with its smaller end value, the upper bound with the larger
-        constexpr int cuts = 32;
+        // later in a long run: z is monotone on the piece; each cut steps the lower bound with
+        // the smaller of the forcing's end values, the upper bound with the larger. A cut widens
+        // the bracket by at most |dF| hc = k |z - tc| hc^2 / lag: cuts keep the piece's sum
+        // under a tenth of the width tolerance (at most 4096)
+        const double spread = k * std::abs(z - tc) * h * h / coeff_.lag;
+        const int cuts = int(std::clamp(std::ceil(spread / (0.1 * width_tol)), 1.0, 4096.0));
         const double hc = h / cuts, decay = std::exp(-hc / coeff_.lag);
         for (int c = 0; c < cuts; ++c) {
             const double z_end = tc + (z - tc) * decay, step = c + 1 == cuts ? h - c * hc : hc;
-            lo.st.step(step, f0 + k * (std::min(z, z_end) - tc));
-            hi.st.step(step, f0 + k * (std::max(z, z_end) - tc));
+            const double fa = f0 + k * (z - tc), fb = f0 + k * (z_end - tc);
+            lo.st.step(step, std::min(fa, fb));
+            hi.st.step(step, std::max(fa, fb));
             z = z_end;
         }
     }
 
     /// A piece of constant forcing with wind_drag: -k x|x|, x = u + w. With one sign s of x on the
     /// bracket it is -s k (u^2 + 2 w u + w^2), exact. Where the sign is not known the lower bound
-    /// takes x|x| <= x^2 (more resistance) and the upper x|x| >= -x^2: both hold for every x, so
-    /// by the comparison theorem the pair still brackets u. The equation is autonomous on the
+    /// takes the smaller of -k x^2 and k x^2 (for k >= 0: x|x| <= x^2, more resistance) and the
+    /// upper the larger: both hold for every x, so by the comparison theorem the pair still
+    /// brackets u. The equation is autonomous on the
     /// piece, so u is monotone there and the bracket at both ends decides the sign; a piece whose
     /// end contradicts the sign assumed is stepped again (checkpoint) with the bounding forms.
     void step_with_wind(const run_data& run, std::size_t i, bound& lo, bound& hi, const terms_type& terms, double f0,
@@ -228,8 +235,9 @@ private:
             lo.terms = t_lo;
             hi.terms = t_hi;
         }
-        step_as(lo, 1.0);
-        step_as(hi, -1.0);
+        const double s_lo = k >= 0 ? 1.0 : -1.0; // the form with the smaller right-hand side
+        step_as(lo, s_lo);
+        step_as(hi, -s_lo);
     }
 
     struct speed_term {

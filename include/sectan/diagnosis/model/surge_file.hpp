@@ -14,6 +14,7 @@
 // "x"`).
 #pragma once
 
+#include <sectan/diagnosis/data/derive.hpp>
 #include <sectan/diagnosis/model/channels.hpp>
 #include <sectan/diagnosis/model/effects.hpp>
 #include <sectan/diagnosis/model/model.hpp>
@@ -202,6 +203,16 @@ struct file_fields {
         m.source = j.at("source").get<std::string>();
     }
     return m;
+}
+
+/// Trial data as the model saw it: the file's `derived` columns computed and its `speed` column
+/// made the speed (data/derive.hpp), so every input the file names is there.
+[[nodiscard]] inline trial_data with_model_columns(trial_data data, const surge_model_file& m) {
+    std::vector<derived_column> cols;
+    for (const auto& d : m.derived) cols.push_back(parse_derive(d));
+    derive_columns(data, cols);
+    select_speed(data, m.speed);
+    return data;
 }
 
 /// Reads a "sectan.surge_model/1" file (a key given twice in one object is an error).
