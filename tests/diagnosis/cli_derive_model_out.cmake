@@ -27,10 +27,11 @@ frames_error(diagnosis_cli_derive_later_uses_earlier
 frames_error(diagnosis_cli_speed_unknown
     ".*frames.csv: --speed 'u_b' is not a channel of the data \\(channels: v, r; derive one with --derive NAME=EXPR\\)\n$"
     --speed u_b)
-# knots and back: the speed the model fits is a derived column, the verdict that of the file's.
+# knots and back: the speed the model fits is a derived column, the verdict that of the file's;
+# the holdout file gets the same columns (else --speed u would not be found there).
 diagnosis_cli(diagnosis_cli_derive_speed 0 "verdict: explained by engine_lag engine_lag.tau=14.9" ${_diag}
     --data ${_w}/lag.csv --model ${_w}/model.json --out ${_w}/lag_derived.json --jobs 2 --quiet
-    --derive "kn=speed*3600/1852" --derive "u=kn*1852/3600" --speed u)
+    --holdout ${_w}/lag.csv --derive "kn=speed*3600/1852" --derive "u=kn*1852/3600" --speed u)
 set_tests_properties(diagnosis_cli_derive_speed PROPERTIES DEPENDS diagnosis_cli_synth)
 
 # --model-out: the recalibrated model as "sectan.surge_model/1" (loader errors: test_diagnosis_model_out);
