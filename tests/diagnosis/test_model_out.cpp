@@ -231,3 +231,19 @@ TEST_CASE("held-out runs re-simulated from the exported file sit within bracket 
         CHECK_FALSE(bad.explained(sigma));
     }
 }
+
+TEST_CASE("a verdict that is not explained exports the nominal model alone and says so") {
+    synth_config cfg; // no effect: the nominal model is the truth
+    cfg.samples = 600;
+    cfg.seed = 21;
+    diagnosis_options o;
+    o.effects = {"added_mass", "engine_lag"};
+    const auto result = run_diagnosis(cfg.ship, synthesize(cfg).data, o);
+    REQUIRE(result.verdict().status == verdict_status::none);
+    const auto m = parse_surge_model(to_json(recalibrated_model(result, {{"kn=speed*3600/1852"}, "speed"})), "none");
+    CHECK(m.effects.empty());
+    CHECK(m.inputs == std::vector<std::string>{"thrust"});
+    CHECK(m.derived == std::vector<std::string>{"kn=speed*3600/1852"});
+    CHECK(m.verdict.at("status") == "none");
+    CHECK(m.nominal.mass == cfg.ship.mass);
+}
