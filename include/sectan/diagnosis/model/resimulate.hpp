@@ -19,12 +19,13 @@
 //   Without a lag z is piecewise constant; with one it is constant + exponential on each piece
 //   of constant T, given to the stepper exactly as forcing::constant + forcing::exponential in
 //   the steppers' time t - t0. Past 600 lag times from the run's start the exponential's
-//   amplitude would overflow; there z (monotone on the piece) is cut (so that the cuts widen
-//   the bracket by less than width_tol/10) and the LOWER bound is stepped with the smaller end
+//   amplitude would overflow; there z (monotone on the piece) is cut (so that the cuts of a
+//   piece widen the bracket by less than width_tol/10) and the LOWER bound is stepped with the smaller end
 //   value, the UPPER bound (a second stepper) with the larger: by the comparison theorem (u'
 //   increases with the forcing) they still bracket u.
 // The bracket is of this model with the inputs as given (in double, as any forcing); a speed-
-// dependent force of an effect not listed above is refused (invalid_argument naming it).
+// dependent force of an effect not listed above, and wind_drag together with engine_lag (the
+// sign argument needs constant forcing on a piece), are refused (invalid_argument naming them).
 #pragma once
 
 #include <sectan/diagnosis/data/columns.hpp>
