@@ -10,7 +10,7 @@
 // force implied by the measurement (mass*du/dt + R(u) - thrust_factor*thrust, windowed) and the
 // span coverage in the turning phase (|r| above half its maximum: rudder hard over and the yaw
 // building up or running on) and in the checking phase (|r| small: the heading near its
-// extreme, rudder just reversed). --check turns the sanity checks of the ctest test on.
+// extreme, rudder just reversed). --check pins the documented answer (verdict, effects, shrink and coefficient bands; ctest).
 //
 // Frame: the file's `speed` and `v` are the EARTH-FIXED velocity components (they equal the time
 // derivatives dx0/dt, dy0/dt of the raw positions of the source file), not body-frame surge and
@@ -27,6 +27,7 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace dg = sectan::diagnosis;
@@ -44,21 +45,9 @@ struct phase_stats {
 /// Implied extra force mass*du/dt + d*u^l - thrust_factor*thrust (window-mean thrust, local slope).
 std::vector<double> implied_extra_force(const dg::nominal_model& m, const dg::run_data& run, std::size_t half = 20) {
     std::vector<double> f(run.size(), NAN);
-    for (std::size_t i = half; i + half < run.size(); ++i) {
-        double st = 0, su = 0, sT = 0;
-        for (std::size_t j = i - half; j <= i + half; ++j) {
-            st += run.t[j];
-            su += run.speed[j];
-            sT += run.thrust[j];
-        }
-        const double n = double(2 * half + 1), tm = st / n, um = su / n;
-        double sxy = 0, sxx = 0;
-        for (std::size_t j = i - half; j <= i + half; ++j) {
-            sxy += (run.t[j] - tm) * (run.speed[j] - um);
-            sxx += (run.t[j] - tm) * (run.t[j] - tm);
-        }
-        f[i] = m.mass * sxy / sxx + m.d * std::pow(um, m.l) - m.thrust_factor * sT / n;
-    }
+    for (std::size_t i = half; i + half < run.size(); ++i)
+        if (const auto w = dg::centred_window(run, i, half))
+            f[i] = m.mass * w->slope + m.d * std::pow(w->speed, m.l) - m.thrust_factor * w->thrust;
     return f;
 }
 
@@ -123,6 +112,11 @@ dg::trial_data decimated(dg::trial_data d, unsigned n) {
     }
     return d;
 }
+
+/// The documented result of the default mode (docs/kvlcc2.md): shrink, then key, value, stderr.
+constexpr double pinned_shrink = 0.955;
+const std::tuple<std::string, double, double> pinned_params[] = {{"force:delta^2.k", -18.20, 0.29},
+                                                                 {"force:v*r.k", 7112, 22}};
 
 std::string default_data_dir() {
     if (const char* e = std::getenv("SECTAN_DATA_DIR"); e && *e) return std::string(e) + "/kvlcc2-hsva";
@@ -190,27 +184,23 @@ int main(int argc, char** argv) {
                         100.0 * double(p.span_check) / double(std::max<std::size_t>(p.n_check, 1)), p.force_turn,
                         p.force_check);
 
-        // How stable are the coefficients? The best candidate refitted on each run alone.
-        nlohmann::json per_run = nlohmann::json::array();
-        if (!d.candidates.empty() && d.candidates.front().usable) {
-            const auto& best = d.candidates.front();
-            const auto keys = best.spec.keys();
-            std::printf("\nbest candidate refitted on each run alone:\n");
-            for (std::size_t k = 0; k < data.runs.size(); ++k) {
-                const auto f = dg::fit_candidate(model, data, {k}, best.spec, best.params, {best.u0[k]});
-                nlohmann::json j{{"run", data.runs[k].label}, {"rms", std::sqrt(f.rss / double(f.n))}};
-                std::printf("  %-8s", data.runs[k].label.c_str());
-                for (std::size_t q = 0; q < keys.size(); ++q) {
-                    j["params"][keys[q]] = f.theta[q];
-                    std::printf("  %s = %.4g", keys[q].c_str(), f.theta[q]);
-                }
-                std::printf("  (rms %.4f m/s)\n", std::sqrt(f.rss / double(f.n)));
-                per_run.push_back(j);
+        // How stable are the coefficients? The verdict's candidate refitted on each run alone.
+        if (!result.refits.empty()) {
+            const auto keys = d.candidates[d.verdict.candidate].spec.keys();
+            std::printf("\nverdict's candidate refitted on each run alone:\n");
+            for (const auto& f : result.refits) {
+                std::printf("  %-8s", f.run.c_str());
+                for (std::size_t q = 0; q < keys.size() && q < f.params.size(); ++q)
+                    std::printf("  %s = %.4g", keys[q].c_str(), f.params[q]);
+                std::printf("  (rms %.4f m/s)\n", f.rms);
             }
         }
+        std::printf("initial speeds (measured start, band, nominal u0):\n");
+        for (std::size_t k = 0; k < d.band.measured.size(); ++k)
+            std::printf("  %-8s %.4f  [%.4f, %.4f]  %.4f\n", d.band.runs[k].c_str(), d.band.measured[k], d.band.lo[k],
+                        d.band.hi[k], d.nominal.u0[k]);
 
         auto report = dg::to_json(result);
-        report["best_refitted_per_run"] = per_run;
         report["zigzag_phases"] = nlohmann::json::array();
         for (const auto& p : phases)
             report["zigzag_phases"].push_back({{"run", p.run}, {"r_max", p.r_max},
@@ -227,13 +217,16 @@ int main(int argc, char** argv) {
         if (!html_path.empty()) {
             dg::html_options ho;
             ho.title = "KVLCC2 zigzags (HSVA): sim-to-real gap of a straight-line surge model";
+            ho.channel_units = {{"v", "m/s"}, {"r", "rad/s"}, {"delta", "rad"}, {"rpm", "1/min"}}; // the data's README
             files.emplace_back(html_path, dg::html_report(result, ho));
         }
         dg::write_files(files); // all, or none
         if (!html_path.empty()) std::cout << "wrote " << html_path << '\n';
 
         if (check) {
-            // Sanity, not the answer: a verdict, a computed held-out shrink, spans in the turns.
+            // The documented answer (docs/kvlcc2.md, section 3), pinned: the verdict's status and
+            // effects, its held-out shrink within +-0.02 and each coefficient within 5 of its formal
+            // standard errors (body frame, every sample; other modes only get the sanity checks).
             int failures = 0;
             auto expect = [&](bool ok, const std::string& what) {
                 if (!ok) {
@@ -241,17 +234,23 @@ int main(int argc, char** argv) {
                     ++failures;
                 }
             };
-            expect(d.verdict.status == dg::verdict_status::explained || d.verdict.status == dg::verdict_status::unexplained,
-                   "verdict is explained or unexplained (the gap is real), got '" + to_string(d.verdict.status) + "'");
-            expect(!d.candidates.empty() && std::isfinite(d.candidates.front().shrink) &&
-                       d.candidates.front().shrink > -1 && d.candidates.front().shrink <= 1,
-                   "held-out shrink of the best candidate computed");
             expect(d.runs == 3 && !d.candidates.empty() && d.candidates.front().heldout_run_rms.size() == 3,
                    "leave-one-run-out over the 3 runs");
-            bool channel_terms = false;
-            for (const auto& c : d.candidates)
-                for (const auto& id : c.spec.ids()) channel_terms = channel_terms || dg::is_channel_term_id(id);
-            expect(channel_terms, "channel terms joined the ranking");
+            if (!as_given && decimate == 1) {
+                const auto& v = d.verdict;
+                expect(v.status == dg::verdict_status::explained, "verdict explained, got '" + to_string(v.status) + "'");
+                expect(v.effects == std::vector<std::string>{"force:delta^2", "force:v*r"},
+                       "verdict effects force:delta^2 + force:v*r");
+                expect(std::abs(v.shrink - pinned_shrink) <= 0.02,
+                       sectan::message("held-out shrink ", v.shrink, " within 0.02 of ", pinned_shrink));
+                for (const auto& [key, value, se] : pinned_params) {
+                    const auto it = v.params.find(key);
+                    expect(it != v.params.end() && std::abs(it->second - value) <= 5 * se,
+                           sectan::message(key, " = ", it != v.params.end() ? it->second : NAN, " within 5 stderr (", 5 * se,
+                                           ") of ", value));
+                }
+                expect(v.residual_spans > 0, "the explanation is flagged incomplete (residual spans remain)");
+            }
             for (const auto& p : phases)
                 expect(p.span_turn > 0 && p.force_turn < p.force_check,
                        "run " + p.run + ": spans reach the turning phase and the turns brake harder");

@@ -4,9 +4,12 @@ sectan_add_test(test_diagnosis_simulate SOURCES test_simulate.cpp LIBRARIES sect
 sectan_add_test(test_diagnosis_noise_fit SOURCES test_noise_fit.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_end_to_end SOURCES test_diagnose.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_pipeline SOURCES test_pipeline.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
+sectan_add_test(test_diagnosis_honesty SOURCES test_honesty.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_screen SOURCES test_screen.cpp LIBRARIES sectan::diagnosis LABELS diagnosis TIMEOUT 900)
 sectan_add_test(test_diagnosis_decimate SOURCES test_decimate.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_output SOURCES test_output.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
+sectan_add_test(test_diagnosis_derive SOURCES test_derive.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
+sectan_add_test(test_diagnosis_model_out SOURCES test_model_out.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_blind SOURCES test_blind.cpp LIBRARIES sectan::diagnosis
     LABELS diagnosis blind TIMEOUT 1200)
 set_tests_properties(test_diagnosis_blind PROPERTIES
@@ -63,8 +66,9 @@ if(TARGET sectan-diagnose AND TARGET sectan-synth)
         ${_diag} --data ${_data}/semicolon.csv --model ${_data}/model.json --out ${_w}/x.json)
     diagnosis_cli(diagnosis_cli_bad_quote 1 "error: .*bad_quote.csv:5:5: malformed quoted field" ${_diag}
         --data ${_data}/bad_quote.csv --model ${_data}/model.json --out ${_w}/x.json)
-    diagnosis_cli(diagnosis_cli_l_half 1
-        "error: .*lag.csv: run '1': the nominal model reaches this run's speeds only from an initial speed of -[0-9.]+ m/s"
+    # A model off the data's scale (l = 0.5 with the l = 2 coefficient): not a finding, warned.
+    diagnosis_cli(diagnosis_cli_l_half 0
+        "verdict: unexplained.*warning: measured speed up to [0-9.]+ m/s \\(run '[0-9]+'\\) is [0-9.e-]+ times the[ \n]+nominal model's terminal speed"
         ${_diag} --data ${_w}/lag.csv --model ${_data}/model_l05.json --out ${_w}/x.json --effects added_mass)
     # One dropout in the synthetic lag data: excluded and reported, same verdict; kept, refused.
     add_test(NAME diagnosis_cli_dropout_data COMMAND ${CMAKE_COMMAND} -DIN=${_w}/lag.csv -DOUT=${_w}/lag_dropout.csv
@@ -78,6 +82,16 @@ if(TARGET sectan-diagnose AND TARGET sectan-synth)
     set_tests_properties(diagnosis_cli_dropout diagnosis_cli_keep_outliers PROPERTIES DEPENDS diagnosis_cli_dropout_data)
     diagnosis_cli(diagnosis_cli_unknown_effect 1 "unknown effect id 'warp'" ${_diag} --data ${_data}/short_run.csv
         --model ${_data}/model.json --out ${_w}/x.json --effects added_mass,warp)
+    # Implausible fits are not findings: a truth beyond the catalogue's bound (k <= 20) is flagged,
+    # and data off the model's scale (a model with 4x the resistance: terminal speed halved) is warned.
+    diagnosis_cli(diagnosis_cli_synth_bound 0 "^$" ${_synth} --out ${_w}/bound.csv --effect added_mass:k=30
+        --samples 1200 --seed 6)
+    diagnosis_cli(diagnosis_cli_at_bound 0 "verdict: unexplained.  every fitted candidate has a parameter at its bound or with a degenerate covariance; not used \\(a parameter at its bound or with a degenerate covariance\\): added_mass \\(added_mass.k at_bound\\)"
+        ${_diag} --data ${_w}/bound.csv --model ${_w}/model.json --out ${_w}/bound.json --effects added_mass)
+    set_tests_properties(diagnosis_cli_at_bound PROPERTIES DEPENDS "diagnosis_cli_synth_bound;diagnosis_cli_synth")
+    diagnosis_cli(diagnosis_cli_scale 0 "warning: measured speed up to [0-9.]+ m/s \\(run '[0-9]+'\\) is [0-9.]+ times the nominal model's terminal speed [0-9.]+ m/s at the largest thrust"
+        ${_diag} --data ${_w}/lag.csv --model ${_data}/model_4d.json --out ${_w}/scale.json --effects resistance_scale)
+    set_tests_properties(diagnosis_cli_scale PROPERTIES DEPENDS diagnosis_cli_synth)
     diagnosis_cli(diagnosis_cli_duplicate_key 1 "duplicate_key.json: key 'mass' appears twice in one object" ${_diag}
         --data ${_data}/short_run.csv --model ${_data}/duplicate_key.json --out ${_w}/x.json)
 
@@ -136,6 +150,7 @@ if(TARGET sectan-diagnose AND TARGET sectan-synth)
     diagnosis_cli_files(diagnosis_cli_progress_lines RC 0 EXPECT "progress: 1/[0-9]+ fits, [0-9]+ s elapsed"
         REJECT "InitGoogleLogging" CMD ${_run} --out ${_w}/progress.json)
     diagnosis_cli_files(diagnosis_cli_quiet RC 0 EXPECT "^$" CMD ${_run} --out ${_w}/quiet.json --quiet)
+    include("${CMAKE_CURRENT_SOURCE_DIR}/cli_derive_model_out.cmake")
 endif()
 
 # The CSV reader's fuzz target (libFuzzer with clang; a replay driver otherwise).
