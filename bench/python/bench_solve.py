@@ -1,4 +1,4 @@
-"""solve + 3,600 evaluations of both bounds from Python vs the same call in C++ (median of N).
+"""solve + 3,600 evaluations of both bounds from Python vs the same call in C++ (median of N per round, fastest of 5 alternating rounds).
 
     python bench/python/bench_solve.py [reps]     # needs the installed package and a C++ compiler
 
@@ -17,6 +17,7 @@ import sectan
 from sectan import forcing
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
+ROUNDS = 5
 
 
 def median_us(fn, reps):
@@ -44,16 +45,25 @@ def main():
         sol = sectan.solve(sectan.PowerLaw(0.5, 2.0), orders, 0.0, 1.0, 4.0, opt)
         return sol.lower(ts).sum() + sol.upper(ts).sum()
 
-    py = {"polynomial": median_us(polynomial, reps), "engine_orders": median_us(engine_orders, reps)}
     cxx = shutil.which("c++") or shutil.which("g++")
     with tempfile.TemporaryDirectory() as d:
         exe = pathlib.Path(d) / "bench_solve"
         subprocess.run([cxx, "-std=c++20", "-O3", "-DNDEBUG", "-I", str(ROOT / "include"), "-I", "/usr/include/eigen3",
                         str(ROOT / "bench" / "python" / "bench_solve.cpp"), "-o", str(exe)], check=True)
-        out = subprocess.run([str(exe), str(reps)], check=True, capture_output=True, text=True).stdout
-    c = {line.split()[0]: float(line.split()[1]) for line in out.splitlines()}
-    for k in py:
-        print(f"{k:14s} python {py[k]:9.1f} us   C++ {c[k]:9.1f} us   ratio {py[k] / c[k]:.3f}")
+        # Rounds alternate Python and C++ so that a load burst on this shared machine hits both
+        # alike; each side's fastest round is compared (and the spread of per-round ratios shown).
+        rounds = {"polynomial": [], "engine_orders": []}
+        for _ in range(ROUNDS):
+            py = {"polynomial": median_us(polynomial, reps), "engine_orders": median_us(engine_orders, reps)}
+            out = subprocess.run([str(exe), str(reps)], check=True, capture_output=True, text=True).stdout
+            c = {line.split()[0]: float(line.split()[1]) for line in out.splitlines()}
+            for k in rounds:
+                rounds[k].append((py[k], c[k]))
+    for k, r in rounds.items():
+        p, c = min(x for x, _ in r), min(y for _, y in r)
+        ratios = sorted(x / y for x, y in r)
+        print(f"{k:14s} python {p:9.1f} us   C++ {c:9.1f} us   ratio {p / c:.3f}"
+              f"   (per round {ratios[0]:.2f}..{ratios[-1]:.2f}, {ROUNDS} rounds)")
 
 
 if __name__ == "__main__":
