@@ -60,12 +60,7 @@ using fold_fitter = std::function<fit_result(const nominal_model&, const trial_d
                                                                            const std::vector<char>& cov_null) {
     std::map<std::string, std::string> flags;
     const auto keys = spec.keys();
-    std::vector<double> lo, hi;
-    for (const auto& e : spec.effects) {
-        auto l = e->lower_bounds(), h = e->upper_bounds();
-        lo.insert(lo.end(), l.begin(), l.end());
-        hi.insert(hi.end(), h.begin(), h.end());
-    }
+    const auto lo = spec.lower_bounds(), hi = spec.upper_bounds();
     auto at = [](double x, double b) { return !std::isnan(b) && std::abs(x - b) <= 1e-6 * std::max(1.0, std::abs(b)); };
     for (std::size_t q = 0; q < keys.size() && q < theta.size(); ++q) {
         if (at(theta[q], lo[q]) || at(theta[q], hi[q])) flags[keys[q]] = "at_bound";

@@ -43,6 +43,20 @@ struct candidate_spec {
         for (const auto& e : effects) k.push_back(e->id());
         return k;
     }
+    /// The effects' physical bounds in parameter order (NaN: none).
+    [[nodiscard]] std::vector<double> lower_bounds() const { return concat(&effect::lower_bounds); }
+    [[nodiscard]] std::vector<double> upper_bounds() const { return concat(&effect::upper_bounds); }
+
+private:
+    template <class Member>
+    [[nodiscard]] std::vector<double> concat(Member member) const {
+        std::vector<double> out;
+        for (const auto& e : effects) {
+            const auto v = ((*e).*member)();
+            out.insert(out.end(), v.begin(), v.end());
+        }
+        return out;
+    }
 };
 
 struct fit_result {
@@ -141,12 +155,7 @@ namespace detail {
     res.u0 = std::move(u0);
     ceres::Problem::Options po;
     ceres::Problem problem(po);
-    std::vector<double> lo, hi;
-    for (const auto& e : spec.effects) {
-        auto l = e->lower_bounds(), h = e->upper_bounds();
-        lo.insert(lo.end(), l.begin(), l.end());
-        hi.insert(hi.end(), h.begin(), h.end());
-    }
+    const auto lo = spec.lower_bounds(), hi = spec.upper_bounds();
     for (std::size_t k = 0; k < p; ++k) { // start inside the bounds
         if (!std::isnan(lo[k])) res.theta[k] = std::max(res.theta[k], lo[k]);
         if (!std::isnan(hi[k])) res.theta[k] = std::min(res.theta[k], hi[k]);
