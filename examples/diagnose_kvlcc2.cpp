@@ -78,18 +78,12 @@ std::vector<phase_stats> zigzag_phases(const dg::diagnosis& d, const dg::trial_d
     return out;
 }
 
-/// Rotates the earth-fixed (speed, v) of every run into body-frame surge and sway.
+/// Rotates the earth-fixed (speed, v) of every run into body-frame surge u_b and sway v_b with
+/// the same `--derive` texts the CLI takes (docs/kvlcc2.md), and fits u_b.
 dg::trial_data to_body_frame(dg::trial_data d) {
-    for (auto& run : d.runs) {
-        auto* v = run.channels.count("v") ? &run.channels.at("v") : nullptr;
-        if (!v || run.heading.empty())
-            throw sectan::input_error(d.source + ": the body-frame rotation needs the 'v' and 'heading' columns");
-        for (std::size_t i = 0; i < run.size(); ++i) {
-            const double psi = run.heading[i] * 3.14159265358979323846 / 180, u = run.speed[i], ve = (*v)[i];
-            run.speed[i] = u * std::cos(psi) + ve * std::sin(psi);
-            (*v)[i] = -u * std::sin(psi) + ve * std::cos(psi);
-        }
-    }
+    dg::derive_columns(d, {dg::parse_derive("u_b=speed*cos(heading deg)+v*sin(heading deg)"),
+                           dg::parse_derive("v_b=-speed*sin(heading deg)+v*cos(heading deg)")});
+    dg::select_speed(d, "u_b");
     d.source += " (rotated into the body frame)";
     return d;
 }
@@ -116,7 +110,7 @@ dg::trial_data decimated(dg::trial_data d, unsigned n) {
 /// The documented result of the default mode (docs/kvlcc2.md): shrink, then key, value, stderr.
 constexpr double pinned_shrink = 0.955;
 const std::tuple<std::string, double, double> pinned_params[] = {{"force:delta^2.k", -18.20, 0.29},
-                                                                 {"force:v*r.k", 7112, 22}};
+                                                                 {"force:v_b*r.k", 7112, 22}};
 
 std::string default_data_dir() {
     if (const char* e = std::getenv("SECTAN_DATA_DIR"); e && *e) return std::string(e) + "/kvlcc2-hsva";
@@ -160,6 +154,9 @@ int main(int argc, char** argv) {
             decimated(as_given ? dg::read_trial_csv(csv) : to_body_frame(dg::read_trial_csv(csv)), decimate);
         dg::channel_term_options terms;
         terms.speed_scaled = true; // x^2*speed^2: rudder and hull forces scale with the dynamic pressure
+        if (!as_given) // the body-frame sway v_b in the place of the earth-fixed v it was rotated from
+            for (const auto& c : data.channel_names)
+                if (c != "v_b") terms.channels.push_back(c == "v" ? "v_b" : c);
         dg::diagnosis_options opt;
         opt.registry = dg::catalogue_with_channels(terms);
         opt.jobs = jobs;
@@ -217,7 +214,7 @@ int main(int argc, char** argv) {
         if (!html_path.empty()) {
             dg::html_options ho;
             ho.title = "KVLCC2 zigzags (HSVA): sim-to-real gap of a straight-line surge model";
-            ho.channel_units = {{"v", "m/s"}, {"r", "rad/s"}, {"delta", "rad"}, {"rpm", "1/min"}}; // the data's README
+            ho.channel_units = {{"v", "m/s"}, {"v_b", "m/s"}, {"r", "rad/s"}, {"delta", "rad"}, {"rpm", "1/min"}}; // the data's README
             files.emplace_back(html_path, dg::html_report(result, ho));
         }
         dg::write_files(files); // all, or none
@@ -239,8 +236,8 @@ int main(int argc, char** argv) {
             if (!as_given && decimate == 1) {
                 const auto& v = d.verdict;
                 expect(v.status == dg::verdict_status::explained, "verdict explained, got '" + to_string(v.status) + "'");
-                expect(v.effects == std::vector<std::string>{"force:delta^2", "force:v*r"},
-                       "verdict effects force:delta^2 + force:v*r");
+                expect(v.effects == std::vector<std::string>{"force:delta^2", "force:v_b*r"},
+                       "verdict effects force:delta^2 + force:v_b*r");
                 expect(std::abs(v.shrink - pinned_shrink) <= 0.02,
                        sectan::message("held-out shrink ", v.shrink, " within 0.02 of ", pinned_shrink));
                 for (const auto& [key, value, se] : pinned_params) {

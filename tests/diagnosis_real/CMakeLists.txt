@@ -36,11 +36,17 @@ if(TARGET sectan-diagnose)
         --data ${_out}/channel_train.csv --model ${_out}/channel_model.json --out ${_out}/x.json --channels x,q)
     # --channels y,y is y once: no force:y*y, each term of y ranked once.
     add_test(NAME diagnosis_cli_duplicate_channels COMMAND ${CMAKE_COMMAND} -DEXPECT_RC=0 "-DEXPECT=  force:y\\^2 +[0-9]"
-        "-DREJECT=force:y\\*y|  force:y\\^2 +[0-9].*  force:y\\^2 +[0-9]" -DWORK=${_out}
+        "-DREJECT=force:y\\*y|speed\\^2|  force:y\\^2 +[0-9].*  force:y\\^2 +[0-9]" -DWORK=${_out}
         "-DCMD=${_diag}|--data|${_out}/channel_train.csv|--model|${_out}/channel_model.json|--out|${_out}/dup.json|--channels|y,y|--quiet|--jobs|2"
         -P "${_cli}")
     set_tests_properties(diagnosis_cli_duplicate_channels PROPERTIES LABELS diagnosis
         FIXTURES_REQUIRED diagnosis_synthetic_html)
+    # --speed-scaled adds the x^2*speed^2 terms the KVLCC2 example uses (the test above: none without it).
+    add_test(NAME diagnosis_cli_speed_scaled COMMAND ${CMAKE_COMMAND} -DEXPECT_RC=0 "-DEXPECT=  force:y\\^2\\*speed\\^2 +[0-9]"
+        -DWORK=${_out}
+        "-DCMD=${_diag}|--data|${_out}/channel_train.csv|--model|${_out}/channel_model.json|--out|${_out}/scaled.json|--channels|y|--speed-scaled|--quiet|--jobs|2"
+        -P "${_cli}")
+    set_tests_properties(diagnosis_cli_speed_scaled PROPERTIES LABELS diagnosis FIXTURES_REQUIRED diagnosis_synthetic_html)
     channel_cli(diagnosis_cli_bad_term 1 "effect id 'force:x\\^0', column 9: exponent 0 outside 1..8" ${_diag}
         --data ${_out}/channel_train.csv --model ${_out}/channel_model.json --out ${_out}/x.json
         --effects force:x^0)

@@ -29,6 +29,9 @@ int main(int argc, char** argv) {
     app.add_option("--jobs", jobs, "fits run on this many threads")->check(CLI::Range(1u, 256u));
     app.add_option("--channels", channels,
                    "comma-separated columns to build force:... terms from (default: every extra numeric column)");
+    bool speed_scaled = false;
+    app.add_flag("--speed-scaled", speed_scaled,
+                 "also x^2*speed^2 terms of every channel (forces scaling with the dynamic pressure)");
     app.add_option("--holdout", holdout_path,
                    "trial data CSV to validate on: held-out metrics from its runs instead of leave-one-run-out");
     app.add_option("--html", html_path, "self-contained HTML report to write (figures by gnuplot)");
@@ -66,6 +69,7 @@ int main(int argc, char** argv) {
         };
         dg::channel_term_options terms;
         terms.channels = sectan_diagnose::split_list(channels);
+        terms.speed_scaled = speed_scaled;
         dg::diagnosis_options opt;
         opt.registry = dg::catalogue_with_channels(terms);
         for (const auto& id : sectan_diagnose::split_list(effects)) { // unknown ids fail before any work
