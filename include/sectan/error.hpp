@@ -74,6 +74,16 @@ template <class... Parts>
     (out << ... << parts);
     return out.str();
 }
+/// "a, b, c": a list of names for a message (`(known: ", join_names(ids), ")"`).
+template <class Names>
+[[nodiscard]] std::string join_names(const Names& names, const std::string& separator = ", ") {
+    std::string out;
+    for (const auto& n : names) {
+        if (!out.empty()) out += separator;
+        out += n;
+    }
+    return out;
+}
 namespace detail {
 using sectan::message;
 } // namespace detail

@@ -130,12 +130,6 @@ inline std::vector<double>* derive_column_of(run_data& r, const std::string& nam
     return it == r.channels.end() ? nullptr : &it->second;
 }
 
-inline std::string join(const std::vector<std::string>& v) {
-    std::string s;
-    for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-    return s;
-}
-
 } // namespace detail
 
 /// Splits and checks one `NAME=EXPR` (name form, expression syntax); the columns it names are
@@ -194,7 +188,7 @@ inline void derive_columns(trial_data& data, const std::vector<derived_column>& 
         if (std::find(known.begin(), known.end(), d.name) != known.end())
             throw sectan::input_error(src + "--derive '" + d.text + "': '" + d.name +
                                       "' is already a column; name the derived column differently (columns: " +
-                                      detail::join(known) + ")");
+                                      sectan::join_names(known) + ")");
         for (auto& r : data.runs) {
             mu::Parser p;
             std::vector<double> slot(known.size());
@@ -211,7 +205,7 @@ inline void derive_columns(trial_data& data, const std::vector<derived_column>& 
             } catch (const mu::Parser::exception_type& ex) {
                 if (ex.GetCode() == mu::ecUNASSIGNABLE_TOKEN)
                     detail::derive_fail(d, std::size_t(std::max(ex.GetPos(), 0)),
-                                        "unknown column '" + detail::leading_name(ex.GetToken()) + "' (columns: " + detail::join(known) + ")",
+                                        "unknown column '" + detail::leading_name(ex.GetToken()) + "' (columns: " + sectan::join_names(known) + ")",
                                         src);
                 detail::derive_syntax_fail(d, ex, src);
             }
@@ -251,7 +245,7 @@ inline void select_speed(trial_data& data, const std::string& name) {
     if (it == data.channel_names.end())
         throw sectan::input_error((data.source.empty() ? "" : data.source + ": ") + "--speed '" + name +
                                   "' is not a channel of the data (channels: " +
-                                  (data.channel_names.empty() ? "none" : detail::join(data.channel_names)) +
+                                  (data.channel_names.empty() ? "none" : sectan::join_names(data.channel_names)) +
                                   "; derive one with --derive NAME=EXPR)");
     data.channel_names.erase(it);
     for (auto& r : data.runs) {

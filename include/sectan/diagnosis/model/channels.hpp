@@ -290,11 +290,11 @@ struct channel_term_options {
         if (c == "speed")
             throw sectan::input_error("--channels: 'speed' is the simulated speed, not a channel");
         if (data.runs.empty() || !find_column(data.runs.front(), c)) {
-            std::string known;
-            for (const auto& n : data.channel_names) known += (known.empty() ? "" : ", ") + n;
             throw sectan::input_error(data.source + ": --channels names '" + c +
                                       "', which is not a column of the data (" +
-                                      (known.empty() ? "it has no channel columns" : "channels: " + known) + ")");
+                                      (data.channel_names.empty() ? "it has no channel columns"
+                                                                  : "channels: " + sectan::join_names(data.channel_names)) +
+                                      ")");
         }
     }
     return o.channels;
@@ -308,13 +308,13 @@ inline void check_term_columns(const trial_data& data, std::string_view id) {
         if (f.is_speed()) continue;
         for (const auto& r : data.runs)
             if (!find_column(r, f.name)) {
-                std::string known;
-                for (const auto& n : data.channel_names) known += n + ", ";
-                if (data.has_heading) known += "heading, ";
-                if (data.has_wind) known += "wind, ";
+                auto known = data.channel_names; // what find_column() finds
+                if (data.has_heading) known.emplace_back("heading");
+                if (data.has_wind) known.emplace_back("wind");
+                known.emplace_back("thrust");
                 throw sectan::input_error(data.source + ": effect id '" + std::string(id) + "' names column '" +
-                                          f.name + "', which run '" + r.label + "' does not have (columns: " + known +
-                                          "thrust; and speed, the simulated speed)");
+                                          f.name + "', which run '" + r.label + "' does not have (columns: " +
+                                          sectan::join_names(known) + "; and speed, the simulated speed)");
             }
     }
 }

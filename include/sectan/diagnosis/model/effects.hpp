@@ -294,9 +294,9 @@ public:
             if (e->id() == id) return e;
         for (const auto& r : resolvers_)
             if (auto e = r(id)) return e;
-        std::string known;
-        for (const auto& e : fixed_) known += (known.empty() ? "" : ", ") + e->id();
-        throw sectan::input_error("unknown effect id '" + id + "' (known: " + known + ")");
+        std::vector<std::string> known;
+        for (const auto& e : fixed_) known.push_back(e->id());
+        throw sectan::input_error("unknown effect id '" + id + "' (known: " + sectan::join_names(known) + ")");
     }
 
     /// The default candidates for this data: fixed entries then generated ones.

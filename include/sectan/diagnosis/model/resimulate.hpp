@@ -277,10 +277,8 @@ private:
     void check_inputs(const run_data& run) const {
         for (const auto& c : file_.inputs)
             if (!find_column(run, c)) {
-                std::string list;
-                for (const auto& x : file_.inputs) list += (list.empty() ? "" : ", ") + x;
                 throw sectan::input_error(where() + ": run '" + run.label + "' has no column '" + c +
-                                          "', which the model reads (inputs: " + list + ")");
+                                          "', which the model reads (inputs: " + sectan::join_names(file_.inputs) + ")");
             }
         if (run.size() < 1) throw sectan::input_error("run '" + run.label + "' has no samples");
     }

@@ -158,10 +158,8 @@ struct file_fields {
         const auto names = fe.effect->param_names();
         for (auto it = params.begin(); it != params.end(); ++it)
             if (std::find(names.begin(), names.end(), it.key()) == names.end()) {
-                std::string known;
-                for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
                 f.fail(at + ".params: '" + it.key() + "' is not a parameter of " + fe.effect->id() + " (parameters: " +
-                       known + ")");
+                       sectan::join_names(names) + ")");
             }
         for (const auto& n : names) {
             const std::string pat = at + ".params." + n;

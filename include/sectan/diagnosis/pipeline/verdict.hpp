@@ -140,13 +140,9 @@ namespace detail {
             v.ambiguous_with.push_back(ids);
     }
     if (!v.ambiguous_with.empty()) {
-        std::string names;
-        for (const auto& ids : v.ambiguous_with) {
-            std::string s;
-            for (const auto& e : ids) s += (s.empty() ? "" : "+") + e;
-            names += (names.empty() ? "" : ", ") + s;
-        }
-        v.reason += "; indistinguishable on this data from " + names +
+        std::vector<std::string> names;
+        for (const auto& ids : v.ambiguous_with) names.push_back(sectan::join_names(ids, "+"));
+        v.reason += "; indistinguishable on this data from " + sectan::join_names(names) +
                     " (near-equal held-out gap and correlated force history, or equal held-out error)";
     }
     return v;
