@@ -7,14 +7,19 @@
 
 namespace sectan {
 
-/// The bracket solve() builds (docs/method.md "Riccati brackets"). Steppers and fleets always
+/// The bracket solve() builds (docs/method.md "Riccati brackets", "Corrected brackets"). Steppers and fleets always
 /// use the linear order.
 enum class bracket_order {
     linear,   ///< secant/tangent lines: strip width ~ h^2 in the cell width h
     riccati,  ///< quadratics where tighter (strip ~ h^3), solved in closed form: for
               ///< piecewise-constant forcing and a resistance with third_derivative_bound();
               ///< otherwise the linear order
-    automatic ///< riccati where it applies and width_tol <= 1e-4 (adaptive mode), else linear
+    automatic, ///< riccati where it applies and width_tol <= 1e-4 (adaptive mode); for other
+              ///< forcing corrected where it applies and width_tol <= 1e-4; else linear
+    corrected ///< a defect-corrected bracket around a smooth approximation (width ~ h^3 in the
+              ///< step h), intersected with a coarse linear one: for forcing whose pieces have
+              ///< a known F'' (polynomial, sinusoid, resampled callables, ...) and a resistance
+              ///< with second_derivative() and third_derivative_bound(); otherwise linear
 };
 
 /// How to partition y. Set width_tol (adaptive) or edges (explicit), not both; neither means

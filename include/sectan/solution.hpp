@@ -3,6 +3,7 @@
 
 #include <sectan/concepts.hpp>
 #include <sectan/engine/closed_form.hpp>
+#include <sectan/engine/defect.hpp>
 #include <sectan/numeric/kernels.hpp>
 #include <sectan/numeric/rounding.hpp>
 #include <sectan/segment.hpp>
@@ -40,6 +41,9 @@ struct solution_parts {
     std::vector<switch_event<T>> switches;
     std::vector<interval<T>> intervals;
     T max_width;
+    /// The corrected order's steps (empty for the other orders): the bracket is their
+    /// intersection with the segments'.
+    std::vector<detail::defect_step<T>> corrected{};
 };
 
 namespace detail {
@@ -55,6 +59,8 @@ public:
     [[nodiscard]] const F& forcing() const noexcept;
     void add_interval(const interval<T>& c);
     void set_max_width(T w) noexcept;
+    /// Intersects a finished solution with a corrected bracket of certified width `w`.
+    static void attach_correction(solution<T, F>& s, std::vector<defect_step<T>> steps, T w);
     /// The finished solution (its time index built).
     [[nodiscard]] solution<T, F> finish() &&;
 
@@ -100,11 +106,14 @@ public:
     [[nodiscard]] const std::vector<interval<T>>& intervals() const noexcept { return intervals_; }
     /// A certified bound on max over [t0, t_end] of upper(t) - lower(t).
     [[nodiscard]] T max_width() const noexcept { return max_width_; }
+    /// The corrected order's steps, in time order (empty unless it ran, docs/method.md
+    /// "Corrected brackets"): lower() and upper() are then also bounded by theirs.
+    [[nodiscard]] const std::vector<detail::defect_step<T>>& corrected_steps() const noexcept { return corrected_; }
     /// The forcing as the engine used it (a resampled callable is a forcing::sampled).
     [[nodiscard]] const F& forcing() const noexcept { return forcing_; }
 
     /// The solution as plain values (to save it: a file, a pickle, another process).
-    [[nodiscard]] solution_parts<T, F> parts() const { return {forcing_, t0_, t_end_, lower_, upper_, events_, intervals_, max_width_}; }
+    [[nodiscard]] solution_parts<T, F> parts() const { return {forcing_, t0_, t_end_, lower_, upper_, events_, intervals_, max_width_, corrected_}; }
     /// The solution whose parts() p are: evaluates to the same bits. A solution is only as good as
     /// its parts: this checks their structure (each bound's segments finite and joined end to start
     /// from t0 to t_end, the width finite), not the bracket, so give it what parts() returned.
@@ -128,7 +137,18 @@ public:
                                                            ", t_end = ", p.t_end, ")"));
             }
         }
+        for (std::size_t i = 0; i < p.corrected.size(); ++i) {
+            const auto& c = p.corrected[i];
+            bool ok = c.t_start == (i == 0 ? p.t0 : p.corrected[i - 1].t_end) && c.t_end > c.t_start &&
+                      (i + 1 < p.corrected.size() || c.t_end == p.t_end) && c.below >= T(0) && c.above >= T(0);
+            for (T v : {c.c[0], c.c[1], c.c[2], c.c[3], c.below, c.above}) ok = ok && detail::is_finite(v);
+            if (!ok)
+                throw invalid_argument(detail::message("solution parts: corrected step ", i, " on [", c.t_start, ", ", c.t_end,
+                                                       "] is not finite or does not join the one before (t0 = ", p.t0,
+                                                       ", t_end = ", p.t_end, ")"));
+        }
         solution s(std::move(p.forcing), p.t0, p.t_end);
+        s.corrected_ = std::move(p.corrected);
         s.lower_ = std::move(p.lower);
         s.upper_ = std::move(p.upper);
         s.events_ = std::move(p.switches);
@@ -173,7 +193,13 @@ private:
     [[nodiscard]] T eval(bound b, T t) const {
         t = checked_time(t);
         const auto& segs = segments(b);
-        return detail::segment_value(find(segs, t), forcing_, b, t);
+        return intersect(b, detail::segment_value(find(segs, t), forcing_, b, t), t);
+    }
+    /// v, tightened by the corrected bracket where there is one.
+    [[nodiscard]] T intersect(bound b, T v, T t) const {
+        if (corrected_.empty()) return v;
+        const T c = detail::defect_value(corrected_, b, t);
+        return b == bound::lower ? std::max(v, c) : std::min(v, c);
     }
     template <class Derived>
     [[nodiscard]] Eigen::Array<T, Eigen::Dynamic, 1> eval_many(bound b, const Eigen::ArrayBase<Derived>& ts) const {
@@ -201,6 +227,8 @@ private:
             eval_run(segs[k], b, ts, i, j, out);
             i = j;
         }
+        if (!corrected_.empty())
+            for (Eigen::Index i = 0; i < ts.size(); ++i) out(i) = intersect(b, out(i), checked_time(T(ts(i))));
         return out;
     }
 
@@ -260,6 +288,7 @@ private:
     std::vector<switch_event<T>> events_;
     std::vector<interval<T>> intervals_;
     T max_width_ = T(0);
+    std::vector<detail::defect_step<T>> corrected_;
     /// Start times alone, contiguous: a random look-up touches 8 bytes per probe, not a segment.
     std::vector<T> lower_starts_, upper_starts_;
 };
@@ -286,6 +315,11 @@ void solution_builder<T, F>::add_interval(const interval<T>& c) {
 template <class T, class F>
 void solution_builder<T, F>::set_max_width(T w) noexcept {
     sol_.max_width_ = w;
+}
+template <class T, class F>
+void solution_builder<T, F>::attach_correction(solution<T, F>& s, std::vector<defect_step<T>> steps, T w) {
+    s.corrected_ = std::move(steps);
+    s.max_width_ = std::min(s.max_width_, w);
 }
 template <class T, class F>
 solution<T, F> solution_builder<T, F>::finish() && {

@@ -3,6 +3,7 @@
 
 #include <sectan/concepts.hpp>
 #include <sectan/engine/checks.hpp>
+#include <sectan/engine/defect.hpp>
 #include <sectan/engine/engine.hpp>
 #include <sectan/engine/width.hpp>
 #include <sectan/forcing.hpp>
@@ -45,11 +46,39 @@ solution<T, FM> solve_once(const R& r, const FM& f, T t0, T y0, T t_end, const o
     return std::move(sol).finish();
 }
 
+/// The width_tol of the coarse secant/tangent bracket the corrected order is intersected with.
+inline constexpr double corrected_first_tol = 1e-2;
+
+/// The corrected order (docs/method.md "Corrected brackets"): a coarse secant/tangent bracket
+/// intersected with the defect-corrected one; nullopt when the correction cannot reach width_tol
+/// (the caller runs the secant/tangent order instead).
+template <class T, class R, class FM>
+std::optional<solution<T, FM>> solve_corrected(const R& r, const FM& f, T t0, T y0, T t_end, const options& o) {
+    const T tol = T(o.width_tol.value_or(1e-6));
+    options first = o;
+    first.order = bracket_order::linear;
+    first.width_tol = std::max(o.width_tol.value_or(1e-6), corrected_first_tol);
+    auto sol = solve_once(r, f, t0, y0, t_end, first, 0);
+    const T horizon = o.horizon ? T(*o.horizon) : t_end - t0;
+    for (const T share : {T(0.45), T(0.15)}) { // a second try when the carried error adds up
+        auto c = correct(r, sol.forcing(), t0, y0, t_end, tol, horizon, o.max_segments, share);
+        if (!c) return std::nullopt;
+        if (c->max_width <= tol) {
+            solution_builder<T, FM>::attach_correction(sol, std::move(c->steps), c->max_width);
+            return sol;
+        }
+    }
+    return std::nullopt;
+}
+
 /// The refinement loop. `give_up(sol)` is asked after each solve that misses width_tol; when it
 /// says yes, that solution is returned as it is (its max_width() > width_tol tells the caller).
 template <class T, class R, class FM, class GiveUp>
 auto refine(const R& r, const FM& f, T t0, T y0, T t_end, const options& o, GiveUp&& give_up) {
     if (!o.edges.empty()) return solve_once(r, f, t0, y0, t_end, o, 0);
+    if constexpr (corrected_applies<T, R, FM>)
+        if (corrected_order<T, R, FM>(o))
+            if (auto sol = solve_corrected(r, f, t0, y0, t_end, o)) return std::move(*sol);
     const T tol = T(o.width_tol.value_or(1e-6));
     for (int k = 0;; ++k) {
         auto sol = solve_once(r, f, t0, y0, t_end, o, k);

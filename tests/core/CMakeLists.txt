@@ -17,3 +17,6 @@ sectan_add_test(test_core_property SOURCES test_property.cpp LABELS core propert
 if(TARGET Ceres::ceres)
     sectan_add_test(test_core_jet SOURCES test_jet.cpp LIBRARIES Ceres::ceres LABELS core)
 endif()
+# The corrected order (defect correction for smooth forcing): Example 1, a containment campaign
+# against reference.hpp, fallbacks, the step exponent.
+sectan_add_test(test_core_corrected SOURCES test_corrected.cpp LABELS core)

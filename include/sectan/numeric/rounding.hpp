@@ -103,6 +103,23 @@ inline const T hull_map = T(4) * unit_roundoff<T>;
 template <class T>
 inline const T hull_scale = T(16) * unit_roundoff<T>;
 
+/// [defect-value] a value of F, R, R' or R'' at one point (a few ulps each), and the rounding of
+/// an enclosure formed as value +- radius (corrected order, engine/defect.hpp).
+template <class T>
+inline const T defect_value = T(16) * unit_roundoff<T>;
+/// [defect-eval] the corrected order's cubic m(s) = ((c3 s + c2) s + c1) s + c0 (and its
+/// derivatives) by Horner, s = t - t_start itself rounded: relative to |c0| + 3 sum |c_k| s^k.
+template <class T>
+inline const T defect_eval = T(32) * unit_roundoff<T>;
+/// [defect-interval] the interval expression of the defect's second derivative (about a dozen
+/// interval operations, each rounding by u of its operands), relative to the terms' magnitudes.
+template <class T>
+inline const T defect_interval = T(64) * unit_roundoff<T>;
+/// [defect-growth] E e^(-a s) + D (1 - e^(-a s)) / a: exp/expm1 within 1 ulp, a s rounded (which
+/// moves them by u |a s|), three products, a quotient and a sum: times 1 + this (1 + |a s|).
+template <class T>
+inline const T defect_growth = T(64) * unit_roundoff<T>;
+
 /// [closed-form] Outward allowance for y = y_s e + g i0 (+ the line's shift i0), |g| <= g_max.
 template <class T>
 [[nodiscard]] inline T closed_form_allowance(T y_s, T e, T g_max, T shift, T i0) noexcept {
