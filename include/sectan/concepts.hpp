@@ -38,6 +38,10 @@
 //                                      next_break(t): piece searches leave the inner loops
 //                                                                                (f itself)
 //   void       f.validate()            throws sectan::invalid_argument          (no check)
+//   range<T>   f.second_derivative_range_on(t1, t2)  a rigorous enclosure of F'' on [t1, t2]
+//                                      (within one piece): enables the corrected bracket order
+//                                      for a user model (engine/forcing_curvature.hpp)
+//                                                                       (linear order only)
 // Forcing: a ForcingModel, or any callable T(T) (solve resamples it, forcing::sampled).
 //
 // A minimal resistance (examples/custom_resistance.cpp; tests/static/concepts.cpp checks it):
