@@ -275,6 +275,13 @@ struct row<sectan::local_model<double>> {
         return {r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], sectan::curvature(int_of(r[8], "band curvature", 0, 3))};
     }
 };
+template <>
+struct row<sectan::detail::defect_step<double>> {
+    static std::array<double, 8> to(const sectan::detail::defect_step<double>& d) {
+        return {d.t_start, d.t_end, d.c[0], d.c[1], d.c[2], d.c[3], d.below, d.above};
+    }
+    static sectan::detail::defect_step<double> from(const double* r) { return {r[0], r[1], {r[2], r[3], r[4], r[5]}, r[6], r[7]}; }
+};
 template <class S>
 constexpr std::size_t cols_of = std::tuple_size_v<decltype(row<S>::to(std::declval<const S&>()))>;
 
@@ -323,12 +330,13 @@ nb::tuple solution_of<F>::state() const {
         forcing = nb::cast(f, nb::rv_policy::copy);
     }
     return nb::make_tuple(forcing_tag<F>, forcing, sol.t0(), sol.t_end(), pack(sol.segments(sectan::bound::lower)),
-                          pack(sol.segments(sectan::bound::upper)), pack(sol.switches()), pack(sol.intervals()), sol.max_width());
+                          pack(sol.segments(sectan::bound::upper)), pack(sol.switches()), pack(sol.intervals()), sol.max_width(),
+                          pack(sol.corrected_steps()));
 }
 
 /// Solution.__setstate__: sectan::solution::from_parts on the pickled parts (checked there).
 void set_solution_state(py_solution* s, const nb::tuple& st) {
-    if (st.size() != 9) throw nb::value_error("pickled state: a Solution's state is a tuple of 9 items");
+    if (st.size() != 9 && st.size() != 10) throw nb::value_error("pickled state: a Solution's state is a tuple of 9 or 10 items");
     const std::string tag = nb::cast<std::string>(st[0]);
     auto build = [&](auto forcing) {
         using F = decltype(forcing);
@@ -337,6 +345,7 @@ void set_solution_state(py_solution* s, const nb::tuple& st) {
                                             unpack<sectan::segment<double>>(st[5], "upper segments"),
                                             unpack<sectan::switch_event<double>>(st[6], "switches"),
                                             unpack<sectan::interval<double>>(st[7], "intervals"), nb::cast<double>(st[8])};
+        if (st.size() == 10) p.corrected = unpack<sectan::detail::defect_step<double>>(st[9], "corrected steps");
         new (s) py_solution{std::make_shared<const solution_of<F>>(sectan::solution<double, F>::from_parts(std::move(p)))};
     };
     if (tag == "Constant") return build(nb::cast<fc::constant<double>>(st[1]));
@@ -463,7 +472,8 @@ NB_MODULE(_core, m) {
         .value("riccati", sectan::bracket_order::riccati,
                "quadratics where tighter (strip ~ h^3) for piecewise-constant forcing and a resistance with an R''' bound; "
                "else lines")
-        .value("automatic", sectan::bracket_order::automatic, "riccati where it applies and width_tol <= 1e-4, else linear");
+        .value("automatic", sectan::bracket_order::automatic, "riccati (piecewise-constant forcing) or the corrected order (smooth forcing) where it applies and "
+                                                                  "width_tol <= 1e-4, else linear");
     nb::class_<sectan::options>(m, "Options",
                                 "How to partition y: width_tol (adaptive) or edges (explicit), not both; neither means "
                                 "width_tol = 1e-6. Safety limits turn a blow-up or endless switching into an error.")
