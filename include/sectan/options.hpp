@@ -15,7 +15,7 @@ enum class bracket_order {
               ///< piecewise-constant forcing and a resistance with third_derivative_bound();
               ///< otherwise the linear order
     automatic, ///< riccati where it applies and width_tol <= 1e-4 (adaptive mode); for other
-              ///< forcing corrected where it applies and width_tol <= 1e-4; else linear
+              ///< forcing corrected where it applies and width_tol <= 1e-3; else linear
     corrected ///< a defect-corrected bracket around a smooth approximation (width ~ h^3 in the
               ///< step h), intersected with a coarse linear one: for forcing whose pieces have
               ///< a known F'' (polynomial, sinusoid, resampled callables, ...) and a resistance

@@ -176,9 +176,9 @@ TEST_CASE("corrected order: the automatic rule, and parts round trip with the co
     const sectan::forcing::polynomial<double> f{{1.0, 0.0, 1.0}};
     sectan::options au;
     au.order = sectan::bracket_order::automatic;
-    au.width_tol = 1e-3;
+    au.width_tol = 1e-2;
     CHECK(sectan::solve(r, f, 0.0, 4.0, 4.0, au).corrected_steps().empty());
-    au.width_tol = 1e-6;
+    au.width_tol = 1e-3;
     const auto s = sectan::solve(r, f, 0.0, 4.0, 4.0, au);
     CHECK(!s.corrected_steps().empty());
     using S = std::remove_cvref_t<decltype(s)>;

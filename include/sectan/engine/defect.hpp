@@ -63,7 +63,7 @@ inline constexpr bool corrected_applies =
 
 /// The width_tol at and below which `automatic` takes the corrected order for smooth forcing
 /// (bench/example1.cpp, docs/benchmarks.md "Corrected brackets").
-inline constexpr double corrected_automatic_tol = 1e-4;
+inline constexpr double corrected_automatic_tol = 1e-3;
 
 /// Whether solve runs the corrected order (adaptive mode only; `automatic` leaves forcing that
 /// is constant on pieces to the Riccati order).
