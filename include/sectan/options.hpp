@@ -7,8 +7,8 @@
 
 namespace sectan {
 
-/// The bracket solve() builds (docs/method.md "Riccati brackets", "Corrected brackets"). Steppers and fleets always
-/// use the linear order.
+/// The bracket solve() builds (docs/method.md "Riccati brackets", "Corrected brackets").
+/// Steppers and fleets always use the linear order.
 enum class bracket_order {
     linear,   ///< secant/tangent lines: strip width ~ h^2 in the cell width h
     riccati,  ///< quadratics where tighter (strip ~ h^3), solved in closed form: for

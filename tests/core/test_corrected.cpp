@@ -3,6 +3,7 @@
 // against the independent integrator of reference.hpp, the fallbacks, the parts round trip, and
 // the measured step exponent (a printout and a bound on counts, not a timing).
 #include "example1.hpp"
+#include "log_slope.hpp"
 #include "reference.hpp"
 #include "sectan_catch.hpp"
 
@@ -31,17 +32,6 @@ struct plain_square {
     double derivative(double y) const { return 2 * y; }
     sectan::curvature curvature_on(double, double) const { return sectan::curvature::convex; }
 };
-
-// Least-squares slope of log(count) against log(1/tol).
-double exponent(const std::vector<double>& tols, const std::vector<double>& counts) {
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    const double n = static_cast<double>(tols.size());
-    for (std::size_t i = 0; i < tols.size(); ++i) {
-        const double x = -std::log(tols[i]), y = std::log(counts[i]);
-        sx += x, sy += y, sxx += x * x, sxy += x * y;
-    }
-    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
 
 } // namespace
 
@@ -209,7 +199,7 @@ TEST_CASE("corrected order: steps grow like width_tol^-1/3, against the linear o
         std::printf("example 1 (lambda), width_tol %.0e: segments linear %6.0f, corrected steps %5.0f (+ %zu coarse segments)\n",
                     tol, n_lin.back(), n_cor.back(), b.segments(sectan::bound::upper).size());
     }
-    const double el = exponent(tols, n_lin), ec = exponent(tols, n_cor);
+    const double el = test_fit::log_slope(tols, n_lin), ec = test_fit::log_slope(tols, n_cor);
     std::printf("step exponent (count ~ width_tol^-e): linear %.3f, corrected %.3f\n", el, ec);
     CHECK(el > 0.4);
     CHECK(ec < 0.4);

@@ -3,6 +3,7 @@
 // formulas (Bernoulli form, tan form, 1/(1 + k t)) across the discriminant cases, the cells'
 // quadratics, y^2 exactness, the fallbacks, and the measured segment exponent (a printout and
 // a bound on it, not a timing).
+#include "log_slope.hpp"
 #include "sectan_catch.hpp"
 
 #include <sectan/engine/engine.hpp>
@@ -266,17 +267,7 @@ TEST_CASE("Riccati order: brackets overlap the linear order's, and the segment e
         seg_ric.push_back(static_cast<double>(segments_of(b)));
         std::printf("tanker l = 2.2, width_tol %.0e: segments linear %6.0f, riccati %5.0f\n", tol, seg_lin.back(), seg_ric.back());
     }
-    // Least-squares slope of log(segments) against log(1/tol).
-    auto slope = [&](const std::vector<double>& s) {
-        double sx = 0, sy = 0, sxx = 0, sxy = 0;
-        const double n = static_cast<double>(tols.size());
-        for (std::size_t i = 0; i < tols.size(); ++i) {
-            const double x = -std::log(tols[i]), y = std::log(s[i]);
-            sx += x, sy += y, sxx += x * x, sxy += x * y;
-        }
-        return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-    };
-    const double el = slope(seg_lin), er = slope(seg_ric);
+    const double el = test_fit::log_slope(tols, seg_lin), er = test_fit::log_slope(tols, seg_ric);
     std::printf("segment exponent (segments ~ width_tol^-e): linear %.3f, riccati %.3f\n", el, er);
     CHECK(er < 0.4);
     CHECK(el > 0.4);
