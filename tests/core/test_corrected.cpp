@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 #include <vector>
 
@@ -74,10 +75,14 @@ TEST_CASE("corrected order: random smooth problems, the reference solution lies 
     // power_law d y^l (l in [1.6, 3.5]) and signed_power_law, forcing polynomial, constant +
     // sinusoid, or a plain lambda (resampled); width_tol 1e-3 .. 1e-8; speeds kept away from 0
     // (R''' of y^l is unbounded there for l < 3: the order falls back, tested below).
-    std::mt19937_64 rng(20261218);
+    // SECTAN_CORRECTED_COUNT / SECTAN_CORRECTED_SEED in the environment run other campaigns.
+    const char* count_env = std::getenv("SECTAN_CORRECTED_COUNT");
+    const char* seed_env = std::getenv("SECTAN_CORRECTED_SEED");
+    const int count = count_env != nullptr && *count_env != '\0' ? std::atoi(count_env) : 240;
+    std::mt19937_64 rng(seed_env != nullptr && *seed_env != '\0' ? std::strtoull(seed_env, nullptr, 10) : 20261218);
     auto uni = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
     int problems = 0, violations = 0, ran_corrected = 0, over_tol = 0;
-    for (int n = 0; n < 240; ++n) {
+    for (int n = 0; n < count; ++n) {
         const double d = std::exp(uni(std::log(0.2), std::log(5.0))), l = uni(1.6, 3.5);
         const double t_end = uni(0.5, 8.0), tol = std::pow(10.0, -uni(3.0, 8.0));
         const int kind = n % 3;
