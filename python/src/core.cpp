@@ -472,8 +472,11 @@ NB_MODULE(_core, m) {
         .value("riccati", sectan::bracket_order::riccati,
                "quadratics where tighter (strip ~ h^3) for piecewise-constant forcing and a resistance with an R''' bound; "
                "else lines")
-        .value("automatic", sectan::bracket_order::automatic, "riccati (piecewise-constant forcing, width_tol <= 1e-4) or the corrected order (other forcing, "
-                                                                  "width_tol <= 1e-3) where it applies, else linear");
+        .value("automatic", sectan::bracket_order::automatic,
+               "riccati (piecewise-constant forcing, width_tol <= 1e-4) or corrected (other forcing, width_tol <= 1e-3) where "
+               "it applies, else linear")
+        .value("corrected", sectan::bracket_order::corrected,
+               "a defect-corrected bracket for smooth forcing (width ~ h^3 in the step), intersected with a coarse linear one");
     nb::class_<sectan::options>(m, "Options",
                                 "How to partition y: width_tol (adaptive) or edges (explicit), not both; neither means "
                                 "width_tol = 1e-6. Safety limits turn a blow-up or endless switching into an error.")
