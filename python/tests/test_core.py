@@ -193,3 +193,18 @@ def test_riccati_order_brackets_with_fewer_segments():
     assert np.all(np.maximum(lin.lower(ts), ric.lower(ts)) <= np.minimum(lin.upper(ts), ric.upper(ts)))
     o = sectan.Options(width_tol=1e-4, order=sectan.BracketOrder.automatic)
     assert pickle.loads(pickle.dumps(o)).order == sectan.BracketOrder.automatic
+
+
+def test_corrected_order_brackets_smooth_forcing_with_fewer_steps():
+    # The defect-corrected order (smooth forcing): within width_tol, overlapping the linear bracket
+    # everywhere (both hold y); its segments are only the coarse linear bracket it is intersected
+    # with, far fewer than the lines need for 1e-6, so the width came from the corrected steps.
+    f = forcing.Sinusoid(2.0, 3.0, 0.5)
+    ts = np.linspace(0.0, 4.0, 4001)
+    r = sectan.PowerSum([(0.1, 1.0), (0.5, 2.0)])
+    lin = sectan.solve(r, f, 0.0, 0.0, 4.0, sectan.Options(width_tol=1e-6))
+    cor = sectan.solve(r, f, 0.0, 0.0, 4.0, sectan.Options(width_tol=1e-6, order=sectan.BracketOrder.corrected))
+    assert cor.max_width <= 1e-6
+    assert np.all(np.maximum(lin.lower(ts), cor.lower(ts)) <= np.minimum(lin.upper(ts), cor.upper(ts)))
+    assert np.all(cor.upper(ts) - cor.lower(ts) <= 1e-6)
+    assert sum(cor.segments) * 5 < sum(lin.segments)

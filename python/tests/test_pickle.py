@@ -25,6 +25,8 @@ SOLUTIONS = dict(
     number=lambda: sectan.solve(sectan.PowerLaw(1.0, 2.0), 2.0, 0.0, 0.5, 4.0, sectan.Options(edges=[0.0, 0.5, 1.0, 1.5])),
     riccati=lambda: sectan.solve(sectan.PowerLaw(1.0, 2.2), forcing.PiecewiseConstant([0.0, 1.0, 2.5], [4.0, 1.0, 2.0]), 0.0, 0.5,
                                  4.0, sectan.Options(width_tol=1e-6, order=sectan.BracketOrder.riccati)),
+    corrected=lambda: sectan.solve(sectan.PowerSum([(0.1, 1.0), (0.5, 2.0)]), forcing.Sinusoid(2.0, 3.0, 0.5), 0.0, 0.0, 4.0,
+                                   sectan.Options(width_tol=1e-6, order=sectan.BracketOrder.corrected)),
 )
 
 
