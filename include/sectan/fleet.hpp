@@ -85,7 +85,7 @@ public:
             throw invalid_argument(detail::message("fleet: ", y0.size(), " ships are too many"));
         // One shared partition, anchored at options.anchor (default: the first ship's y0): every
         // ship sees the same cells as a stepper with that anchor.
-        engine_ = detail::make_engine<T>(r_, o, T(3600));
+        engine_ = detail::make_engine<T>(r_, o, T(3600), 0, detail::stepper_riccati<T, R>(o));
         const Eigen::Index n = y0.size();
         const T dmin = engine_.cells().domain_min();
         for (Eigen::Index i = 0; i < n; ++i) // the check's name is built only for a bad value
@@ -106,7 +106,7 @@ public:
         if (n == 0 || s.upper.size() != n || n > std::size_t(std::numeric_limits<int>::max() - block))
             throw invalid_argument(detail::message("fleet state: ", n, " lower and ", s.upper.size(), " upper bounds"));
         detail::require_finite_arg(s.t, "fleet state: t");
-        engine_ = detail::make_engine<T>(r_, o, T(3600));
+        engine_ = detail::make_engine<T>(r_, o, T(3600), 0, detail::stepper_riccati<T, R>(o));
         engine_.rebuild(s.partition);
         lo_.resize(static_cast<Eigen::Index>(n));
         hi_.resize(static_cast<Eigen::Index>(n));
@@ -270,6 +270,7 @@ private:
         else
             cache_.assign(static_cast<std::size_t>((n + block - 1) / block), cache_block{});
         flag_.assign(static_cast<std::size_t>(block), T(0));
+        mob_.assign(engine_.cells().riccati ? static_cast<std::size_t>(2 * n) : 0, {});
         flagged_.assign(static_cast<std::size_t>(n), 0);
         listed_values_.assign(static_cast<std::size_t>(2 * n), T(0));
         // Slot 0 for every ship, so all are on the scalar list until the first step refreshes them.
@@ -302,7 +303,7 @@ private:
         const auto u = static_cast<std::size_t>(i);
         const detail::line_state &a = lo_state_[u], &b = hi_state_[u];
         std::size_t j = 0;
-        if (!a.holding && !b.holding && a.cell == b.cell) {
+        if (!a.holding && !b.holding && a.cell == b.cell && engine_.cells().at(a.cell).q2 == T(0)) { // Riccati cells: pass 2
             j = slot(a.cell);
             if (!(y_lo >= table_.at(table_type::y_min, j) && y_hi <= table_.at(table_type::y_max, j) && y_lo <= y_hi) || !table_.usable(j)) j = 0;
         }
@@ -328,11 +329,16 @@ private:
             T& y = lower ? lo_(i) : hi_(i);
             tracker_type tr = engine_.bound_at(b, t_, y, st.cell);
             tr.load({st, t_, y});
-            // The cell's factors from the table (the values try_constant_step would compute, no
-            // exponential); left empty for the floor cell, whose check try_constant_step makes.
-            typename tracker_type::step_cache sc;
-            if (const std::size_t j = slot(st.cell); table_.usable(j)) sc = {st.cell, dt, table_.step(j)};
-            if (!tr.try_constant_step(dt, force, sc)) {
+            bool done = false;
+            if constexpr (std::is_floating_point_v<T>) {
+                if (engine_.cells().at(st.cell).q2 != T(0)) // the Riccati order: stepper's Moebius step
+                    done = detail::try_moebius_step(tr, engine_.cells(), dt, force, mob_[2 * static_cast<std::size_t>(i) + (lower ? 0 : 1)]);
+                else
+                    done = try_linear(tr, st.cell, dt, force);
+            } else {
+                done = try_linear(tr, st.cell, dt, force);
+            }
+            if (!done) {
                 tr.advance(forcing::constant<T>{force}, t_ + dt);
                 ++slow_;
             }
@@ -341,6 +347,14 @@ private:
             st = after; // its line_state
         }
         refresh(i, lo_(i), hi_(i));
+    }
+
+    /// tracker::try_constant_step with the cell's factors from the table (the values it would
+    /// compute, no exponential); left empty for the floor cell, whose check try_constant_step makes.
+    bool try_linear(tracker_type& tr, int cell, T dt, T force) {
+        typename tracker_type::step_cache sc;
+        if (const std::size_t j = slot(cell); table_.usable(j)) sc = {cell, dt, table_.step(j)};
+        return tr.try_constant_step(dt, force, sc);
     }
 
     /// Puts ship i on the scalar list or takes it off (O(1): the last entry fills its place).
@@ -374,6 +388,7 @@ private:
     std::vector<int> listed_;                     // the ships in slot 0, stepped by pass 2 every step
     std::vector<int> list_at_;                    // each ship's place in listed_ (-1: not listed)
     table_type table_; // the step factors of every cell for dt_
+    std::vector<detail::moebius_cache<T>> mob_; // the Riccati order: each ship-bound's Moebius step (lower, upper)
     T t_;
     T dt_ = T(-1);
     Eigen::Index slow_ = 0, scalar_ = 0;

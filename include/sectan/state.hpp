@@ -5,6 +5,8 @@
 // partition it grows against the state's, and the bounds' cells against it).
 #pragma once
 
+#include <sectan/options.hpp>
+
 #include <cstddef>
 #include <vector>
 
@@ -20,6 +22,8 @@ struct partition_extent {
     int first = 0;      ///< index of the lowest cell (the seat's cell is 0)
     std::size_t count = 0;
     T lo = T(0), hi = T(0);
+    /// The order the cells were built for (linear or riccati: what options.order resolved to).
+    bracket_order order = bracket_order::linear;
 };
 
 /// One bound: time, value and the line that drives it.

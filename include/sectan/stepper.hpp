@@ -23,11 +23,13 @@
 #include <sectan/concepts.hpp>
 #include <sectan/engine/checks.hpp>
 #include <sectan/engine/engine.hpp>
+#include <sectan/engine/moebius.hpp>
 #include <sectan/forcing.hpp>
 #include <sectan/options.hpp>
 #include <sectan/state.hpp>
 
 #include <memory>
+#include <type_traits>
 
 namespace sectan {
 
@@ -43,7 +45,7 @@ class stepper {
 public:
     /// A bracket at y(t0) = y0 (width 0). options as for sectan::solve.
     stepper(R r, T y0, const options& o = {}, T t0 = T(0))
-        : cold_(std::make_unique<cold_state>(cold_state{std::move(r), o, {}, {}, {}, {}, {}})) {
+        : cold_(std::make_unique<cold_state>(cold_state{std::move(r), o, {}, {}, {}, {}, {}, {}, {}})) {
         detail::require_finite_arg(t0, "t0");
         init(t0, y0, y0);
     }
@@ -60,9 +62,9 @@ public:
     /// exactly as that one would (in another process too). Throws invalid_argument when s does not
     /// fit them (the partition they grow differs, a cell is missing, a value is not finite).
     stepper(R r, const options& o, const stepper_state<T>& s)
-        : cold_(std::make_unique<cold_state>(cold_state{std::move(r), o, {}, {}, {}, {}, {}})) {
+        : cold_(std::make_unique<cold_state>(cold_state{std::move(r), o, {}, {}, {}, {}, {}, {}, {}})) {
         cold_state& c = *cold_;
-        engine_type e = detail::make_engine<T>(c.r, c.opts, T(3600));
+        engine_type e = detail::make_engine<T>(c.r, c.opts, T(3600), 0, detail::stepper_riccati<T, R>(c.opts));
         e.rebuild(s.partition);
         c.engine = std::move(e);
         c.lo = c.engine.import_bound(bound::lower, s.lower, "stepper state: lower");
@@ -90,10 +92,12 @@ public:
                 t_ += dt;
                 return;
             }
+        } else if (dt_ == moebius_mode() && moebius_step(dt, force)) {
+            return;
         }
         on_trackers([&](cold_state& c) {
-            if (!c.lo.try_constant_step(dt, force, c.lo_cache)) c.lo.advance(forcing::constant<T>{force}, c.lo.time() + dt);
-            if (!c.hi.try_constant_step(dt, force, c.hi_cache)) c.hi.advance(forcing::constant<T>{force}, c.hi.time() + dt);
+            if (!try_constant(c.lo, c.lo_cache, c.lo_mob, dt, force)) c.lo.advance(forcing::constant<T>{force}, c.lo.time() + dt);
+            if (!try_constant(c.hi, c.hi_cache, c.hi_mob, dt, force)) c.hi.advance(forcing::constant<T>{force}, c.hi.time() + dt);
         });
         share_step(dt);
     }
@@ -171,6 +175,8 @@ public:
         k.hi.load(c.upper);
         k.lo_cache = {};
         k.hi_cache = {};
+        k.lo_mob = {};
+        k.hi_mob = {};
         pull();
     }
 
@@ -196,6 +202,7 @@ private:
         engine_type engine;    // copies share its partition
         tracker_type lo, hi;   // seated on engine's partition; time and value synced from the stepper
         typename tracker_type::step_cache lo_cache, hi_cache;
+        detail::moebius_cache<T> lo_mob, hi_mob; // the Riccati order's step (lo_mob also the shared one)
     };
 
     /// Runs fn on the trackers with their time and values set from the inline copy, and copies
@@ -231,17 +238,55 @@ private:
         cold_state& c = *cold_;
         const int k = c.lo.cell_index();
         if (c.lo.holding() || c.hi.holding() || c.hi.cell_index() != k || !c.engine.cells().has_below(k)) return;
+        if (const detail::cell<T>& ck = c.engine.cells().at(k); ck.q2 != T(0)) { // a Riccati cell: moebius_step
+            if (y_lo_ >= ck.padded_lo() && y_lo_ <= ck.padded_hi() && y_hi_ >= ck.padded_lo() && y_hi_ <= ck.padded_hi()) dt_ = moebius_mode();
+            return;
+        }
         if (c.lo_cache.cell != k || c.lo_cache.dt != dt) c.lo_cache = {k, dt, detail::constant_step_of(c.engine.cells().at(k), dt)};
         const detail::constant_step<T>& s = c.lo_cache.step;
         if (!(y_lo_ >= s.y_min && y_lo_ <= s.y_max && y_hi_ >= s.y_min && y_hi_ <= s.y_max)) return;
         step_ = {s.decay, s.integral, s.k_lower, s.k_upper, s.up, s.dn};
         dt_ = dt;
     }
+    /// Both bounds in one Riccati cell (dt_ == moebius_mode(), set by share_step): the cached
+    /// Moebius step of that cell for (force, dt), exactly what try_moebius_step computes on the
+    /// trackers' path. False when the trackers must run (a level crossed, no usable allowance).
+    bool moebius_step(T dt, T force) {
+        if constexpr (std::is_floating_point_v<T>) {
+            cold_state& c = *cold_;
+            detail::moebius_cache<T>& m = c.lo_mob;
+            if (const int k = c.lo.cell_index(); m.cell != k || m.dt != dt || !(m.force == force))
+                m = {k, dt, force, detail::moebius_step_of(c.engine.cells().at(k), force, dt)};
+            const detail::moebius_step<T>& s = m.step;
+            if (!s.usable) return false;
+            const T lo = detail::moebius_end(y_lo_, s.lower, T(-1)), hi = detail::moebius_end(y_hi_, s.upper, T(1));
+            if (!(lo < s.up && lo > s.dn && hi < s.up && hi > s.dn)) return false;
+            y_lo_ = lo;
+            y_hi_ = hi;
+            t_ += dt;
+            return true;
+        } else {
+            (void)dt;
+            (void)force;
+            return false;
+        }
+    }
+    /// One bound's O(1) step on the trackers' path: the Moebius step in a Riccati cell, else the
+    /// linear constant step.
+    bool try_constant(tracker_type& tr, typename tracker_type::step_cache& lc, detail::moebius_cache<T>& mc, T dt, T force) {
+        if constexpr (std::is_floating_point_v<T>)
+            if (cold_->engine.cells().at(tr.cell_index()).q2 != T(0)) return detail::try_moebius_step(tr, cold_->engine.cells(), dt, force, mc);
+        (void)mc;
+        return tr.try_constant_step(dt, force, lc);
+    }
+    /// dt_ when both bounds move in one Riccati cell (no dt is negative).
+    static T moebius_mode() noexcept { return T(-2); }
+
     /// The engine for the resistance (a new partition), the bounds at (t0, [y_lo, y_hi]).
     void init(T t0, T y_lo, T y_hi) {
         cold_state& c = *cold_;
         // The time scale only enters the strip measure where R' is tiny (options.horizon).
-        engine_type e = detail::make_engine<T>(c.r, c.opts, T(3600));
+        engine_type e = detail::make_engine<T>(c.r, c.opts, T(3600), 0, detail::stepper_riccati<T, R>(c.opts));
         e.require_start(y_lo, "y0");
         const int k = e.start(y_lo, T(0));
         c.engine = std::move(e);
@@ -253,6 +298,8 @@ private:
         c.hi = c.engine.bound_at(bound::upper, t0, y_hi, k_hi);
         c.lo_cache = {};
         c.hi_cache = {};
+        c.lo_mob = {};
+        c.hi_mob = {};
         pull();
     }
     void seat(T t0, T y_lo, T y_hi, int k) { seat(t0, y_lo, y_hi, k, k); }
@@ -267,7 +314,7 @@ private:
     };
     // Inline: what a constant step reads and writes.
     T t_ = T(0), y_lo_ = T(0), y_hi_ = T(0);
-    T dt_ = T(-1);       // step_ is for this dt (-1: use the trackers)
+    T dt_ = T(-1);       // step_ is for this dt (-1: use the trackers, -2: moebius_step)
     inline_step step_{}; // both bounds' cell for dt_
     std::unique_ptr<cold_state> cold_;
 };

@@ -11,6 +11,10 @@ if(TARGET sectan::cvode)
     # The mixed-hull fleet against the Riccati closed form (l = 2) and CVODE (l = 2.2).
     sectan_add_test(test_fleet_mixed SOURCES test_fleet_mixed.cpp LIBRARIES sectan::cvode LABELS stepper cvode)
 endif()
+if(TARGET sectan::cvode)
+    # The Riccati order in stepper and fleet: containment against CVODE, y^2 at rounding level.
+    sectan_add_test(test_stepper_riccati SOURCES test_stepper_riccati.cpp LIBRARIES sectan::cvode LABELS stepper cvode)
+endif()
 if(TARGET sectan::cvode AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/test_stepper_containment.cpp")
     sectan_add_test(test_stepper_containment SOURCES test_stepper_containment.cpp
         LIBRARIES sectan::cvode LABELS stepper cvode)

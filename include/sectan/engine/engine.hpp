@@ -70,7 +70,8 @@ public:
     /// The partition as values, and the bound a tracker state describes (stepper and fleet state).
     [[nodiscard]] partition_extent<T> extent() const {
         const partition_type& p = *part_;
-        return {p.seat(), p.seat_direction(), p.first_index(), p.size(), p.cells().front().lo, p.cells().back().hi};
+        return {p.seat(), p.seat_direction(), p.first_index(), p.size(), p.cells().front().lo, p.cells().back().hi,
+                p.riccati ? bracket_order::riccati : bracket_order::linear};
     }
     [[nodiscard]] static bound_state<T> export_bound(const typename tracker_type::state& s) noexcept {
         return {s.t, s.y, s.cell, s.hold_lo, s.hold_hi, s.holding, s.domain_hold};
@@ -79,6 +80,10 @@ public:
     /// span e's [lo, hi], else the resistance or the options differ from the state's.
     void rebuild(const partition_extent<T>& e) {
         require_in_domain(e.seat, part_->domain_min(), "partition state: seat");
+        if ((e.order == bracket_order::riccati) != part_->riccati)
+            throw invalid_argument(message("partition state: taken under the ", e.order == bracket_order::riccati ? "riccati" : "linear",
+                                           " bracket order, these options give the ", part_->riccati ? "riccati" : "linear",
+                                           " one: restore with the options the state was taken with"));
         part_->regrow(e.seat, e.direction, e.first, e.count);
         const T lo = part_->cells().front().lo, hi = part_->cells().back().hi;
         if (!(lo == e.lo && hi == e.hi))

@@ -99,23 +99,33 @@ struct riccati_flow {
     /// earlier time's T~ is below T(end) + its error, and dT/T is at most 1.5 times its end
     /// value (t_of: 32 u, 2.4 rho, or tau^2 disc_err / (4 f) with f >= tanh(1) / 1 there).
     /// +inf when Dn cannot be bounded away from 0 (the caller shortens the step).
-    [[nodiscard]] T allowance(T y_s, T tt, T dt, T y_abs) const noexcept {
+    [[nodiscard]] T allowance(T y_s, T tt, T dt, T y_abs) const noexcept { return allowance_on(y_s, y_s, tt, dt, y_abs); }
+
+    /// allowance() for every start in [y_lo, y_hi] at once, k the relative rounding of N's and
+    /// Dn's terms (a stepper's cached step, [moebius-step]). Each of allowance()'s terms is
+    /// replaced by its largest value over the interval: |y_s| <= m, N's and Dn's terms and |P|,
+    /// |Q| at an end (affine in y_s), Q >= its smaller end value q_lo, and S = T / (1 + T Q) is
+    /// non-increasing in Q >= 0, so S(q_lo) >= S(Q). For y_lo = y_hi this is allowance() bit for bit.
+    [[nodiscard]] T allowance_on(T y_lo, T y_hi, T tt, T dt, T y_abs, T k = rounding::riccati_terms<T>) const noexcept {
         using std::abs;
-        const T p = g - (a / T(2)) * y_s, q = c * y_s + a / T(2);
-        const T k = rounding::riccati_terms<T>;
+        const T h = a / T(2);
+        const T m = std::max(abs(y_lo), abs(y_hi));
+        const T p_abs = std::max(abs(g - h * y_lo), abs(g - h * y_hi));
+        const T q1 = c * y_lo + h, q2 = c * y_hi + h;
+        const T q_lo = std::min(q1, q2), q_abs = std::max(abs(q1), abs(q2));
         const T t_sup = tt + T(2) * dt;
         const T r_t = tt > T(0) ? T(1.5) * dt / tt : T(0);
-        const T n_terms = abs(g) + abs(a * y_s) / T(2), d_terms = abs(c * y_s) + abs(a) / T(2);
+        const T n_terms = abs(g) + abs(a) * m / T(2), d_terms = abs(c) * m + abs(a) / T(2);
         T rel_n, rel_d; // dN / Dn, dDn / Dn
-        if (q >= T(0)) {
-            const T s = t_sup / (T(1) + t_sup * q);
-            rel_n = k * (abs(y_s) + s * n_terms) + r_t * s * abs(p);
-            rel_d = k * (T(1) + s * d_terms) + r_t * s * q;
+        if (q_lo >= T(0)) {
+            const T s = t_sup / (T(1) + t_sup * q_lo);
+            rel_n = k * (m + s * n_terms) + r_t * s * p_abs;
+            rel_d = k * (T(1) + s * d_terms) + r_t * s * q_abs;
         } else {
-            const T dn_min = T(1) + t_sup * q;
+            const T dn_min = T(1) + t_sup * q_lo;
             if (!(dn_min > T(0))) return infinity<T>;
-            rel_n = (k * (abs(y_s) + t_sup * n_terms) + r_t * t_sup * abs(p)) / dn_min;
-            rel_d = (k * (T(1) + t_sup * d_terms) + r_t * t_sup * abs(q)) / dn_min;
+            rel_n = (k * (m + t_sup * n_terms) + r_t * t_sup * p_abs) / dn_min;
+            rel_d = (k * (T(1) + t_sup * d_terms) + r_t * t_sup * q_abs) / dn_min;
         }
         if (!(rel_d < T(0.5))) return infinity<T>;
         return (rel_n + y_abs * rel_d) / (T(1) - rel_d) + k * y_abs + T(4) * std::numeric_limits<T>::min();

@@ -86,6 +86,10 @@ inline const T riccati_terms = T(16) * unit_roundoff<T>;
 /// [riccati-input] g = F +- band - intercept, moved outward so the flow solved is the bound's.
 template <class T>
 inline const T riccati_input = T(8) * unit_roundoff<T>;
+/// [moebius-step] a stepper's cached Riccati step y -> (A y + B) / (C y + D): A, B, C, D from T
+/// (a rounding each), N = A y + B and Dn = C y + D (two each) against N's and Dn's terms.
+template <class T>
+inline const T moebius_step = T(16) * unit_roundoff<T>;
 /// [quadratic] a cell's quadratics: R at three points minus c y^2 + a y, their spread.
 template <class T>
 inline const T quadratic = T(64) * unit_roundoff<T>;
