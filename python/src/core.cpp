@@ -351,13 +351,13 @@ void set_solution_state(py_solution* s, const nb::tuple& st) {
     build(fc::sampled<double>(std::move(ps), nb::cast<double>(ft[1])));
 }
 
-// Steppers and fleets: (seat, direction, first, count, lo, hi) and per bound (t, y, cell,
+// Steppers and fleets: (seat, direction, first, count, lo, hi, order) and per bound (t, y, cell,
 // hold_lo, hold_hi, holding, domain_hold).
-using extent_tuple = std::tuple<double, double, int, std::size_t, double, double>;
+using extent_tuple = std::tuple<double, double, int, std::size_t, double, double, sectan::bracket_order>;
 using bound_tuple = std::tuple<double, double, int, int, int, bool, bool>;
-extent_tuple to_tuple(const sectan::partition_extent<double>& e) { return {e.seat, e.direction, e.first, e.count, e.lo, e.hi}; }
+extent_tuple to_tuple(const sectan::partition_extent<double>& e) { return {e.seat, e.direction, e.first, e.count, e.lo, e.hi, e.order}; }
 sectan::partition_extent<double> extent_of(const extent_tuple& e) {
-    return {std::get<0>(e), std::get<1>(e), std::get<2>(e), std::get<3>(e), std::get<4>(e), std::get<5>(e)};
+    return {std::get<0>(e), std::get<1>(e), std::get<2>(e), std::get<3>(e), std::get<4>(e), std::get<5>(e), std::get<6>(e)};
 }
 bound_tuple to_tuple(const sectan::bound_state<double>& b) { return {b.t, b.y, b.cell, b.hold_lo, b.hold_hi, b.holding, b.domain_hold}; }
 sectan::bound_state<double> bound_of(const bound_tuple& b) {

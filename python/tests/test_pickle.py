@@ -72,6 +72,8 @@ STEPPERS = {
     "powersum": lambda: sectan.Stepper(sectan.PowerSum([(0.02, 1.0), (0.05, 2.0)]), 2.0, sectan.Options(width_tol=1e-4)),
     # Explicit edges and the thrust held between two cells' lines: bounds hold on edges.
     "edges": lambda: sectan.Stepper(sectan.PowerLaw(0.05, 2.0), 1.6, sectan.Options(edges=[0.0, 1.0, 2.0, 3.0])),
+    # The Riccati order: the pickled partition carries it.
+    "riccati": lambda: sectan.Stepper(sectan.PowerLaw(0.05, 2.2), 1.0, sectan.Options(width_tol=1e-5, order=sectan.BracketOrder.riccati)),
 }
 
 
@@ -149,6 +151,8 @@ FLEETS = {
                                      layout=sectan.FleetLayout.per_cell),
     "astern": lambda: sectan.Fleet(sectan.SignedPowerLaw(0.05, 2.0), np.linspace(-1.0, 1.0, 130),
                                    sectan.Options(width_tol=1e-3, anchor=0.0)),
+    "riccati": lambda: sectan.Fleet(sectan.PowerLaw(0.05, 2.2), np.linspace(0.2, 3.0, 300),
+                                    sectan.Options(width_tol=1e-5, order=sectan.BracketOrder.riccati)),
 }
 
 
