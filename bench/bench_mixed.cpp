@@ -4,6 +4,8 @@
 //   stepper/single/mixed:      a std::vector of 10,000 sectan::stepper, one per hull
 //   stepper/euler/mixed:       explicit Euler over the same ships (u += dt (F - d_i u^2)), same run
 //   stepper/fleet_mixed/mixed: sectan::mixed_fleet (<sectan/fleet/mixed.hpp>: one normalised partition for all hulls)
+//   stepper/order/{single,fleet_mixed}/mixed_{linear,riccati}/width_tol:{1e-3,1e-6}: the bracket
+//                              orders side by side (options.order), counter `width` the widest bracket
 //   stepper/fleet/steady_mixed, stepper/euler/steady_mixed: one hull (d of the KCS), the same
 //                              forcing levels, so the one-hull fleet is timed next to the mixed one
 // Counters as in bench_stepper.cpp (items_per_second = ship-steps/s). Checked after the timed loop:
@@ -87,8 +89,15 @@ void bm_euler(benchmark::State& st, bool one) {
     set_counters(st, static_cast<double>(step) * s.n);
 }
 
-void bm_steppers(benchmark::State& st) {
-    const mixed_ships s(static_cast<int>(st.range(0)), false);
+/// The ships with a bracket order and width_tol.
+mixed_ships with_order(mixed_ships s, sectan::bracket_order order, double tol) {
+    s.o.order = order;
+    s.o.width_tol = tol;
+    return s;
+}
+
+void bm_steppers(benchmark::State& st, sectan::bracket_order order, double tol) {
+    const mixed_ships s = with_order(mixed_ships(static_cast<int>(st.range(0)), false), order, tol);
     std::vector<stepper_t> v;
     v.reserve(static_cast<std::size_t>(s.n));
     const double top = s.top_speed();
@@ -102,10 +111,14 @@ void bm_steppers(benchmark::State& st) {
         for (int i = 0; i < s.n; ++i) v[static_cast<std::size_t>(i)].step(dt, f(i));
         ++step;
     }
-    for (const auto& x : v)
+    double widest = 0;
+    for (const auto& x : v) {
         if (!(x.lower() <= x.upper()) || x.width() > *s.o.width_tol)
             return sectan_bench::fail(st, "stepper: a bracket is inverted or wider than width_tol");
+        widest = std::max(widest, x.width());
+    }
     set_counters(st, static_cast<double>(step) * s.n);
+    st.counters["width"] = widest;
 }
 
 void bm_fleet_one(benchmark::State& st) {
@@ -119,8 +132,8 @@ void bm_fleet_one(benchmark::State& st) {
     set_counters(st, static_cast<double>(step) * s.n);
 }
 
-void bm_fleet_mixed(benchmark::State& st) {
-    const mixed_ships s(static_cast<int>(st.range(0)), false);
+void bm_fleet_mixed(benchmark::State& st, sectan::bracket_order order, double tol) {
+    const mixed_ships s = with_order(mixed_ships(static_cast<int>(st.range(0)), false), order, tol);
     const Eigen::ArrayXd d = Eigen::Map<const Eigen::ArrayXd>(s.d.data(), s.n);
     sectan::mixed_fleet<double> fl(d, 2.0, s.u0, s.o);
     fl.prebuild(0.0, s.top_speed());
@@ -138,13 +151,22 @@ void bm_fleet_mixed(benchmark::State& st) {
             return sectan_bench::fail(st, "mixed fleet and a per-hull stepper disagree for ship " + std::to_string(i));
     }
     set_counters(st, static_cast<double>(step) * s.n);
+    st.counters["width"] = (hi - lo).maxCoeff();
 }
 
 void add(const sectan_bench::config& c) {
     const int n = 10000;
-    sectan_bench::finish(benchmark::RegisterBenchmark("stepper/single/mixed", bm_steppers), c)->Arg(n);
+    using sectan::bracket_order;
+    sectan_bench::finish(benchmark::RegisterBenchmark("stepper/single/mixed", bm_steppers, bracket_order::linear, 1e-3), c)->Arg(n);
     sectan_bench::finish(benchmark::RegisterBenchmark("stepper/euler/mixed", bm_euler, false), c)->Arg(n);
-    sectan_bench::finish(benchmark::RegisterBenchmark("stepper/fleet_mixed/mixed", bm_fleet_mixed), c)->Arg(n);
+    sectan_bench::finish(benchmark::RegisterBenchmark("stepper/fleet_mixed/mixed", bm_fleet_mixed, bracket_order::linear, 1e-3), c)->Arg(n);
+    // The bracket orders side by side: stepper/order/{single,fleet_mixed}/mixed_<order>/width_tol:<tol>.
+    for (const double tol : {1e-3, 1e-6})
+        for (const auto order : {bracket_order::linear, bracket_order::riccati}) {
+            const std::string tail = std::string(order == bracket_order::riccati ? "mixed_riccati" : "mixed_linear") + "/width_tol:" + sectan_bench::sci(tol);
+            sectan_bench::finish(benchmark::RegisterBenchmark(("stepper/order/single/" + tail).c_str(), bm_steppers, order, tol), c)->Arg(n);
+            sectan_bench::finish(benchmark::RegisterBenchmark(("stepper/order/fleet_mixed/" + tail).c_str(), bm_fleet_mixed, order, tol), c)->Arg(n);
+        }
     sectan_bench::finish(benchmark::RegisterBenchmark("stepper/fleet/steady_mixed", bm_fleet_one), c)->Arg(n);
     sectan_bench::finish(benchmark::RegisterBenchmark("stepper/euler/steady_mixed", bm_euler, true), c)->Arg(n);
 }

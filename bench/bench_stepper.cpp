@@ -13,6 +13,8 @@
 //             the caches, the regime of the per-cell layout (fleet_layout::automatic picks it)
 // Variants fleet_per_ship / fleet_per_cell force a layout of the fleet's step factors (fleet picks
 // one by the number of ships, see fleet::per_ship_limit).
+// order/{single,fleet}/{linear,riccati}/{steady,orders}/width_tol:{1e-3,1e-6}: the bracket orders
+// side by side (options.order), counter `width` the widest bracket at the end.
 // paired/steady, paired/steady_1M: one fleet step and one Euler sweep over the same ships in every
 // iteration, each timed on its own, so machine noise hits both alike; counters fleet_ns and
 // euler_ns (the fastest round of each, ns per ship-step) and x_euler (their ratio) and
@@ -87,6 +89,18 @@ struct ships {
     }
 };
 
+/// A benchmark's bracket order and width_tol (tol 0: the ships' own, 1e-3).
+struct order_case {
+    sectan::bracket_order order = sectan::bracket_order::linear;
+    double tol = 0;
+};
+ships make_ships(ships::kind k, int n, order_case oc) {
+    ships s(k, n);
+    if (oc.tol > 0) s.o.width_tol = oc.tol;
+    s.o.order = oc.order;
+    return s;
+}
+
 void set_counters(benchmark::State& st, double ship_steps) {
     st.SetItemsProcessed(static_cast<int64_t>(ship_steps));
     // CPU seconds per ship-step (shown with an SI prefix: 15.2n = 15.2 ns).
@@ -102,8 +116,8 @@ void euler_sweep(std::vector<double>& u, const double* f, double d) {
     benchmark::ClobberMemory();
 }
 
-void bm_stepper(benchmark::State& st, ships::kind k) {
-    const ships s(k, static_cast<int>(st.range(0)));
+void bm_stepper(benchmark::State& st, ships::kind k, order_case oc) {
+    const ships s = make_ships(k, static_cast<int>(st.range(0)), oc);
     std::vector<stepper_t> v;
     v.reserve(static_cast<std::size_t>(s.n));
     for (int i = 0; i < s.n; ++i) {
@@ -115,16 +129,20 @@ void bm_stepper(benchmark::State& st, ships::kind k) {
         for (int i = 0; i < s.n; ++i) v[static_cast<std::size_t>(i)].step(dt, s.force(step, i));
         ++step;
     }
-    for (const auto& x : v)
+    double widest = 0;
+    for (const auto& x : v) {
         if (!(x.lower() <= x.upper()) || (s.o.width_tol && x.width() > *s.o.width_tol)) {
             sectan_bench::fail(st, "stepper: a bracket is inverted or wider than width_tol");
             return;
         }
+        widest = std::max(widest, x.width());
+    }
     set_counters(st, static_cast<double>(step) * s.n);
+    st.counters["width"] = widest; // the widest bracket at the end
 }
 
-void bm_fleet(benchmark::State& st, ships::kind k, sectan::fleet_layout layout) {
-    const ships s(k, static_cast<int>(st.range(0)));
+void bm_fleet(benchmark::State& st, ships::kind k, sectan::fleet_layout layout, order_case oc) {
+    const ships s = make_ships(k, static_cast<int>(st.range(0)), oc);
     fleet_t fl(s.r, s.u0, s.o, 0.0, layout);
     fl.prebuild(0.0, 20.0);
     int step = 0;
@@ -145,6 +163,7 @@ void bm_fleet(benchmark::State& st, ships::kind k, sectan::fleet_layout layout) 
         }
     }
     set_counters(st, static_cast<double>(step) * s.n);
+    st.counters["width"] = (fl.upper() - fl.lower()).maxCoeff();
     st.counters["slow_fraction"] = slow / (2.0 * step * s.n);
     st.counters["scalar_fraction"] = scalar / (static_cast<double>(step) * s.n);
 }
@@ -200,22 +219,39 @@ void add(const sectan_bench::config& c) {
     using sectan::fleet_layout;
     for (auto k : {ships::kind::steady, ships::kind::crossing, ships::kind::orders}) {
         const std::string name = ships(k, 1).name();
-        sectan_bench::finish(benchmark::RegisterBenchmark(("stepper/single/" + name).c_str(), bm_stepper, k), c)->Arg(10000);
-        sectan_bench::finish(benchmark::RegisterBenchmark(("stepper/fleet/" + name).c_str(), bm_fleet, k, fleet_layout::automatic), c)->Arg(10000);
+        sectan_bench::finish(benchmark::RegisterBenchmark(("stepper/single/" + name).c_str(), bm_stepper, k, order_case{}), c)->Arg(10000);
+        sectan_bench::finish(benchmark::RegisterBenchmark(("stepper/fleet/" + name).c_str(), bm_fleet, k, fleet_layout::automatic, order_case{}), c)
+            ->Arg(10000);
         if (k == ships::kind::steady)
-            sectan_bench::finish(benchmark::RegisterBenchmark(("stepper/fleet_per_cell/" + name).c_str(), bm_fleet, k, fleet_layout::per_cell), c)
+            sectan_bench::finish(
+                benchmark::RegisterBenchmark(("stepper/fleet_per_cell/" + name).c_str(), bm_fleet, k, fleet_layout::per_cell, order_case{}), c)
                 ->Arg(10000);
         sectan_bench::finish(benchmark::RegisterBenchmark(("stepper/euler/" + name).c_str(), bm_euler, k), c)->Arg(10000);
     }
     // A fleet too large for the caches: 2^20 ships, the fleet's default (per-cell) layout and the
     // per-ship one, next to Euler over the same ships.
     const int large = 1 << 20;
-    sectan_bench::finish(benchmark::RegisterBenchmark("stepper/fleet/steady_1M", bm_fleet, ships::kind::steady, fleet_layout::automatic), c)->Arg(large);
-    sectan_bench::finish(benchmark::RegisterBenchmark("stepper/fleet_per_ship/steady_1M", bm_fleet, ships::kind::steady, fleet_layout::per_ship), c)
+    sectan_bench::finish(
+        benchmark::RegisterBenchmark("stepper/fleet/steady_1M", bm_fleet, ships::kind::steady, fleet_layout::automatic, order_case{}), c)
+        ->Arg(large);
+    sectan_bench::finish(
+        benchmark::RegisterBenchmark("stepper/fleet_per_ship/steady_1M", bm_fleet, ships::kind::steady, fleet_layout::per_ship, order_case{}), c)
         ->Arg(large);
     sectan_bench::finish(benchmark::RegisterBenchmark("stepper/euler/steady_1M", bm_euler, ships::kind::steady), c)->Arg(large);
     sectan_bench::finish(benchmark::RegisterBenchmark("stepper/paired/steady", bm_paired), c)->Arg(10000);
     sectan_bench::finish(benchmark::RegisterBenchmark("stepper/paired/steady_1M", bm_paired), c)->Arg(large);
+    // The bracket orders side by side (issue 15, item 2): stepper/order/<what>/<order>/<kind>/width_tol:<tol>.
+    for (auto k : {ships::kind::steady, ships::kind::orders})
+        for (const double tol : {1e-3, 1e-6})
+            for (const auto order : {sectan::bracket_order::linear, sectan::bracket_order::riccati}) {
+                const order_case oc{order, tol};
+                const std::string tail = std::string(order == sectan::bracket_order::riccati ? "riccati/" : "linear/") + ships(k, 1).name() +
+                                         "/width_tol:" + sectan_bench::sci(tol);
+                sectan_bench::finish(benchmark::RegisterBenchmark(("stepper/order/single/" + tail).c_str(), bm_stepper, k, oc), c)->Arg(10000);
+                sectan_bench::finish(
+                    benchmark::RegisterBenchmark(("stepper/order/fleet/" + tail).c_str(), bm_fleet, k, fleet_layout::automatic, oc), c)
+                    ->Arg(10000);
+            }
 }
 
 } // namespace

@@ -126,7 +126,8 @@ struct bracket_order {
     void (*select)(sectan::options&);
 };
 [[nodiscard]] inline std::vector<bracket_order> bracket_orders() {
-    return {{"secant_tangent", [](sectan::options&) {}}};
+    return {{"secant_tangent", [](sectan::options&) {}},
+            {"riccati", [](sectan::options& o) { o.order = sectan::bracket_order::riccati; }}};
 }
 
 /// Registers the full cost-vs-accuracy sweep of one workload: sectan over width_tols() for every

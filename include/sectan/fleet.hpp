@@ -28,6 +28,8 @@
 // by the bytes it moves, hence float levels (detail::level_above) and values updated in place (no
 // second pair of arrays to write, whose lines the cache would first have to fetch).
 // docs/benchmarks.md ("Stepper and fleet benchmarks") has the measurements.
+// Under the Riccati order (options.order) ships in a Riccati cell stay on the scalar list: pass 2
+// steps them with stepper's cached Moebius step (engine/moebius.hpp), one cache per ship-bound.
 #pragma once
 
 #include <sectan/engine/checks.hpp>

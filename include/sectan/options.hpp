@@ -7,8 +7,8 @@
 
 namespace sectan {
 
-/// The bracket solve() builds (docs/method.md "Riccati brackets"). Steppers and fleets always
-/// use the linear order.
+/// The bracket solve(), stepper, fleet and mixed_fleet build (docs/method.md "Riccati brackets";
+/// steppers and fleets decide as solve does for constant forcing).
 enum class bracket_order {
     linear,   ///< secant/tangent lines: strip width ~ h^2 in the cell width h
     riccati,  ///< quadratics where tighter (strip ~ h^3), solved in closed form: for
@@ -40,7 +40,7 @@ struct options {
     std::size_t max_segments = 50'000'000;
     /// Adaptive mode: how often the partition may be refined (each time 2x finer) to meet width_tol.
     int max_refinements = 10;
-    /// The bracket order (solve only).
+    /// The bracket order.
     bracket_order order = bracket_order::linear;
 };
 

@@ -18,6 +18,9 @@
 // same cells whatever order they are created in), so a copy growing it cannot change what another
 // copy sees. Prebuild the speed range with prebuild() to keep every step free of allocation;
 // growing a shared partition from several threads at once is not safe.
+// Under the Riccati order (options.order, decided as solve decides for constant forcing) a step
+// with both bounds in one Riccati cell is the cell's cached Moebius map for (F, dt) instead
+// (engine/moebius.hpp; kept behind the pointer, so the inline state stays 88 bytes).
 #pragma once
 
 #include <sectan/concepts.hpp>
