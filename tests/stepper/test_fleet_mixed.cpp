@@ -75,10 +75,12 @@ struct scenario {
 
 TEST_CASE("mixed_fleet brackets contain the true speed of random hulls and meet width_tol") {
     const double l = GENERATE(2.0, 2.2);
-    CAPTURE(l);
+    const auto order = GENERATE(sectan::bracket_order::linear, sectan::bracket_order::riccati); // the inner fleet's order
+    CAPTURE(l, order == sectan::bracket_order::riccati);
     const scenario s(l, 300, 900, l == 2.0 ? 21u : 22u);
     sectan::options o;
     o.width_tol = 1e-3;
+    o.order = order;
     sectan::mixed_fleet<double> fl(s.d, l, s.y0, o);
     long missed = 0, wide = 0, checks = 0;
     for (int k = 0; k < s.steps; ++k) {
@@ -98,6 +100,7 @@ TEST_CASE("mixed_fleet brackets contain the true speed of random hulls and meet 
     CHECK(missed == 0);
     CHECK(wide == 0);
     CHECK(fl.normalised_width_tol() == Catch::Approx(1e-3 * std::pow(s.d.minCoeff(), 1.0 / (l - 1.0))).epsilon(1e-12));
+    CHECK(fl.normalised().state().partition.order == order);
 }
 
 TEST_CASE("mixed_fleet is the normalised fleet mapped back with the allowance, and overlaps per-hull steppers") {
