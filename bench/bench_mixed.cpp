@@ -103,7 +103,7 @@ void bm_steppers(benchmark::State& st, sectan::bracket_order order, double tol) 
     const double top = s.top_speed();
     for (int i = 0; i < s.n; ++i) {
         v.emplace_back(sectan::power_law<double>{s.d[static_cast<std::size_t>(i)], 2.0}, s.u0(i), s.o);
-        v.back().prebuild(0.0, top);
+        if (tol >= 1e-3) v.back().prebuild(0.0, top); // finer: cells only where each ship goes (10,000 partitions)
     }
     int step = 0;
     for (auto _ : st) {

@@ -120,9 +120,15 @@ void bm_stepper(benchmark::State& st, ships::kind k, order_case oc) {
     const ships s = make_ships(k, static_cast<int>(st.range(0)), oc);
     std::vector<stepper_t> v;
     v.reserve(static_cast<std::size_t>(s.n));
-    for (int i = 0; i < s.n; ++i) {
-        v.emplace_back(s.r, s.u0(i), s.o);
-        v.back().prebuild(0.0, 20.0);
+    if (oc.tol > 0) { // the order cases: one prebuilt partition shared by all (1e-6: thousands of cells)
+        stepper_t proto(s.r, s.u0(0), s.o);
+        proto.prebuild(0.0, 20.0);
+        for (int i = 0; i < s.n; ++i) v.emplace_back(proto, s.u0(i), 0.0);
+    } else {
+        for (int i = 0; i < s.n; ++i) {
+            v.emplace_back(s.r, s.u0(i), s.o);
+            v.back().prebuild(0.0, 20.0);
+        }
     }
     int step = 0;
     for (auto _ : st) {
