@@ -325,6 +325,8 @@ private:
     /// ship throw, every ship's value still matches its state (pass 1 moved the others within
     /// their cells).
     void scalar_step(int i, T dt, T force) {
+        if constexpr (std::is_floating_point_v<T>)
+            if (moebius_step(i, dt, force)) return; // still in its Riccati cell: still listed
         for (const bound b : {bound::lower, bound::upper}) {
             const bool lower = b == bound::lower;
             detail::line_state& st = (lower ? lo_state_ : hi_state_)[static_cast<std::size_t>(i)];
@@ -349,6 +351,26 @@ private:
             st = after; // its line_state
         }
         refresh(i, lo_(i), hi_(i));
+    }
+
+    /// Ship i with both bounds moving in one Riccati cell: stepper::moebius_step's arithmetic on
+    /// the ship's values (its lower bound's cache serves both, as the stepper's does). False when
+    /// the trackers must run.
+    bool moebius_step(int i, T dt, T force) {
+        const auto u = static_cast<std::size_t>(i);
+        const detail::line_state &a = lo_state_[u], &b = hi_state_[u];
+        if (a.holding || b.holding || a.cell != b.cell || engine_.cells().at(a.cell).q2 == T(0) || !engine_.cells().has_below(a.cell))
+            return false;
+        detail::moebius_cache<T>& m = mob_[2 * u];
+        if (m.cell != a.cell || m.dt != dt || !(m.force == force)) m = {a.cell, dt, force, detail::moebius_step_of(engine_.cells().at(a.cell), force, dt)};
+        const detail::moebius_step<T>& s = m.step;
+        const T y_lo = lo_(i), y_hi = hi_(i);
+        if (!s.usable || !(y_lo >= s.y_min && y_lo <= s.y_max && y_hi >= s.y_min && y_hi <= s.y_max)) return false;
+        const T lo = detail::moebius_end(y_lo, s.lower, T(-1)), hi = detail::moebius_end(y_hi, s.upper, T(1));
+        if (!(lo < s.up && lo > s.dn && hi < s.up && hi > s.dn)) return false;
+        lo_(i) = lo;
+        hi_(i) = hi;
+        return true;
     }
 
     /// tracker::try_constant_step with the cell's factors from the table (the values it would
