@@ -486,7 +486,7 @@ NB_MODULE(_core, m) {
         .def_rw("max_intervals", &sectan::options::max_intervals)
         .def_rw("max_segments", &sectan::options::max_segments)
         .def_rw("max_refinements", &sectan::options::max_refinements)
-        .def_rw("order", &sectan::options::order, "bracket order of solve (steppers and fleets use lines)")
+        .def_rw("order", &sectan::options::order, "bracket order of solve, Stepper and Fleet")
         .def("__getstate__", [](const sectan::options& o) {
             return options_state{o.width_tol,     o.edges,         o.anchor,          o.horizon, o.forcing_tol,
                                  o.max_intervals, o.max_segments, o.max_refinements, o.order};
