@@ -10,9 +10,11 @@
 // monotone, so no level was crossed iff the end value lies strictly between the levels; with the
 // allowance at most eta/8 the exact flow then stays in the padded cell, where the quadratics hold.
 // Where the allowance cannot be bounded (Dn = C y + D not bounded away from 0 over the cell: the
-// flow's pole, i.e. blow-up, may lie inside the step; the tan branch beyond omega dt = 0.8; D's
-// error too large near an equilibrium) the step is not usable and the tracker's run_riccati
-// (step halving, crossing times) runs instead. docs/method.md, "Rounding pads" [moebius-step].
+// flow's pole, i.e. blow-up, may lie inside the step; the tan branch beyond omega dt = 0.8; D
+// within its error of 0, the 1/(1 + k t) case, over so long a step that t_of gives no bound) the
+// step is not usable and the tracker's run_riccati (step halving, crossing times) runs instead.
+// An equilibrium (P = 0) needs nothing: the map is continuous there. docs/method.md, "Rounding
+// pads" [moebius-step].
 #pragma once
 
 #include <sectan/engine/cell.hpp>
