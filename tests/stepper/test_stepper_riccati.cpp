@@ -77,14 +77,22 @@ run_spec random_run(std::mt19937& rng, int steps) {
     return s;
 }
 
+/// Calls fn(spec) for `runs` random runs of `steps` steps drawn from `seed`.
+template <class Fn>
+void for_random_runs(unsigned seed, int runs, int steps, Fn&& fn) {
+    std::mt19937 rng(seed);
+    for (int run = 0; run < runs; ++run) {
+        const run_spec s = random_run(rng, steps);
+        CAPTURE(run, s.r.d, s.r.l, s.y0, s.dt, s.tol);
+        fn(s);
+    }
+}
+
 } // namespace
 
 TEST_CASE("Riccati-order stepper brackets CVODE for random power laws and forcing", "[stepper][riccati]") {
-    std::mt19937 rng(2026);
     long checked = 0, riccati_runs = 0;
-    for (int run = 0; run < 40; ++run) {
-        const run_spec s = random_run(rng, 300);
-        CAPTURE(run, s.r.d, s.r.l, s.y0, s.dt, s.tol);
+    for_random_runs(2026, 40, 300, [&](const run_spec& s) {
         sectan::stepper st(s.r, s.y0, riccati(s.tol));
         riccati_runs += st.state().partition.order == sectan::bracket_order::riccati;
         // CVODE through the same pieces: forcing[k] on [k dt, (k + 1) dt).
@@ -106,7 +114,7 @@ TEST_CASE("Riccati-order stepper brackets CVODE for random power laws and forcin
             ++checked;
         }
         CHECK(widest <= s.tol);
-    }
+    });
     CHECK(checked == 40 * 300);
     CHECK(riccati_runs == 40); // power laws have an R''' bound: the order applies to every run
 }
@@ -145,11 +153,8 @@ TEST_CASE("Riccati-order stepper: a pure y^2 bracket stays at rounding level ove
 }
 
 TEST_CASE("Riccati-order stepper equals the two-tracker reference and itself bit for bit", "[stepper][riccati]") {
-    std::mt19937 rng(99);
     long bad = 0, steps = 0;
-    for (int run = 0; run < 20; ++run) {
-        const run_spec s = random_run(rng, 400);
-        CAPTURE(run, s.r.d, s.r.l, s.y0, s.dt, s.tol);
+    for_random_runs(99, 20, 400, [&](const run_spec& s) {
         const auto o = riccati(s.tol);
         sectan::stepper a(s.r, s.y0, o), b(s.r, s.y0, o);
         reference_stepper ref(s.r, s.y0, o);
@@ -161,7 +166,7 @@ TEST_CASE("Riccati-order stepper equals the two-tracker reference and itself bit
             bad += a.lower() != b.lower() || a.upper() != b.upper();
             ++steps;
         }
-    }
+    });
     CHECK(steps == 20 * 400);
     CHECK(bad == 0);
 }
@@ -172,10 +177,7 @@ TEST_CASE("Riccati-order stepper keeps its compact size", "[stepper][riccati]") 
 }
 
 TEST_CASE("Riccati-order state round trip continues bit for bit and refuses the other order", "[stepper][riccati]") {
-    std::mt19937 rng(5);
-    for (int run = 0; run < 10; ++run) {
-        const run_spec s = random_run(rng, 600);
-        CAPTURE(run, s.r.d, s.r.l, s.dt, s.tol);
+    for_random_runs(5, 10, 600, [&](const run_spec& s) {
         const auto o = riccati(s.tol);
         sectan::stepper a(s.r, s.y0, o);
         for (std::size_t k = 0; k < 300; ++k) a.step(s.dt, s.force[k]);
@@ -192,7 +194,7 @@ TEST_CASE("Riccati-order state round trip continues bit for bit and refuses the 
         sectan::options lin = o;
         lin.order = sectan::bracket_order::linear;
         CHECK_THROWS_WITH(sectan::stepper(s.r, lin, st), SECTAN_CATCH_CONTAINS("riccati bracket order"));
-    }
+    });
 }
 
 TEST_CASE("bracket_order::automatic picks the order as solve does", "[stepper][riccati]") {
