@@ -127,6 +127,7 @@ struct bracket_order {
 };
 [[nodiscard]] inline std::vector<bracket_order> bracket_orders() {
     return {{"secant_tangent", [](sectan::options&) {}},
+            {"riccati", [](sectan::options& o) { o.order = sectan::bracket_order::riccati; }},
             {"corrected", [](sectan::options& o) { o.order = sectan::bracket_order::corrected; }}};
 }
 

@@ -360,13 +360,13 @@ void set_solution_state(py_solution* s, const nb::tuple& st) {
     build(fc::sampled<double>(std::move(ps), nb::cast<double>(ft[1])));
 }
 
-// Steppers and fleets: (seat, direction, first, count, lo, hi) and per bound (t, y, cell,
+// Steppers and fleets: (seat, direction, first, count, lo, hi, order) and per bound (t, y, cell,
 // hold_lo, hold_hi, holding, domain_hold).
-using extent_tuple = std::tuple<double, double, int, std::size_t, double, double>;
+using extent_tuple = std::tuple<double, double, int, std::size_t, double, double, sectan::bracket_order>;
 using bound_tuple = std::tuple<double, double, int, int, int, bool, bool>;
-extent_tuple to_tuple(const sectan::partition_extent<double>& e) { return {e.seat, e.direction, e.first, e.count, e.lo, e.hi}; }
+extent_tuple to_tuple(const sectan::partition_extent<double>& e) { return {e.seat, e.direction, e.first, e.count, e.lo, e.hi, e.order}; }
 sectan::partition_extent<double> extent_of(const extent_tuple& e) {
-    return {std::get<0>(e), std::get<1>(e), std::get<2>(e), std::get<3>(e), std::get<4>(e), std::get<5>(e)};
+    return {std::get<0>(e), std::get<1>(e), std::get<2>(e), std::get<3>(e), std::get<4>(e), std::get<5>(e), std::get<6>(e)};
 }
 bound_tuple to_tuple(const sectan::bound_state<double>& b) { return {b.t, b.y, b.cell, b.hold_lo, b.hold_hi, b.holding, b.domain_hold}; }
 sectan::bound_state<double> bound_of(const bound_tuple& b) {
@@ -499,7 +499,7 @@ NB_MODULE(_core, m) {
         .def_rw("max_intervals", &sectan::options::max_intervals)
         .def_rw("max_segments", &sectan::options::max_segments)
         .def_rw("max_refinements", &sectan::options::max_refinements)
-        .def_rw("order", &sectan::options::order, "bracket order of solve (steppers and fleets use lines)")
+        .def_rw("order", &sectan::options::order, "bracket order of solve, Stepper and Fleet")
         .def("__getstate__", [](const sectan::options& o) {
             return options_state{o.width_tol,     o.edges,         o.anchor,          o.horizon, o.forcing_tol,
                                  o.max_intervals, o.max_segments, o.max_refinements, o.order};
