@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -47,6 +48,13 @@ int main(int argc, char** argv) {
     std::string model_out;
     app.add_option("--model-out", model_out,
                    "recalibrated model to write (JSON schema sectan.surge_model/1: nominal plus the verdict's effects)");
+    std::size_t bootstrap = 0;
+    std::uint64_t seed = 1;
+    app.add_option("--bootstrap", bootstrap,
+                   "resamples of the verdict's candidate (whole runs; moving blocks with one run) for percentile "
+                   "intervals beside the formal errors; 0: none")
+        ->check(CLI::Range(std::size_t(0), std::size_t(100000)));
+    app.add_option("--seed", seed, "seed of the bootstrap's resamples (the report states it)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -75,6 +83,8 @@ int main(int argc, char** argv) {
         }
         opt.jobs = jobs;
         opt.keep_outliers = keep_outliers;
+        opt.bootstrap.resamples = bootstrap;
+        opt.bootstrap.seed = seed;
         const auto model = dg::read_model(model_path);
         const auto data = columns(dg::read_trial_csv(data_path));
         (void)dg::term_channels(data, terms); // unknown --channels fail before any work

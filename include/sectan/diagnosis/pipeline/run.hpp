@@ -16,6 +16,7 @@
 #include <sectan/diagnosis/fit/ambiguity.hpp>
 #include <sectan/diagnosis/fit/holdout.hpp>
 #include <sectan/diagnosis/fit/refit.hpp>
+#include <sectan/diagnosis/pipeline/bootstrap.hpp>
 #include <sectan/diagnosis/pipeline/diagnose.hpp>
 #include <sectan/diagnosis/pipeline/options.hpp>
 #include <sectan/diagnosis/pipeline/verdict.hpp>
@@ -37,6 +38,7 @@ struct diagnosis_result {
     const trial_data data;                        ///< the data file's trials as diagnosed, after screening (drawn by the HTML report)
     const screening screened;                     ///< samples excluded (or, with keep_outliers, only found) in data and holdout
     const std::vector<run_refit> refits;          ///< the verdict's candidate (else the best) refitted per run
+    const std::optional<bootstrap_result> bootstrap; ///< the same candidate bootstrapped (options.bootstrap.resamples > 0)
 
     [[nodiscard]] const diagnosis_verdict& verdict() const { return findings.verdict; }
     /// "holdout file" or "leave-one-run-out" (the report's `heldout_method`).
@@ -81,8 +83,16 @@ inline holdout_summary holdout_step(diagnosis& d, const nominal_model& m, const 
     d.verdict = with_ambiguity(decide_verdict(d, o, hs ? " (on the data file)" : ""), d.candidates, amb);
     auto refits = d.candidates.empty() ? std::vector<run_refit>{}
                                        : refit_per_run(m, used, d.candidates[d.verdict.candidate], &d.band);
+    std::optional<bootstrap_result> boot;
+    if (o.bootstrap.resamples > 0 && !d.candidates.empty()) {
+        const auto& c = d.candidates[d.verdict.candidate];
+        std::optional<heldout_units> units;
+        if (c.usable && !c.heldout_run_rms.empty())
+            units = heldout_units_of(m, used, d, c, holdout ? &*holdout : nullptr, hs ? &*hs : nullptr, o.bootstrap.block);
+        boot = bootstrap_candidate(m, used, c, d.band, o.bootstrap, o.jobs, units);
+    }
     return {std::move(d),   std::move(hs),    std::move(amb), static_cast<const diagnose_options&>(o),
-            std::move(used), std::move(found), std::move(refits)};
+            std::move(used), std::move(found), std::move(refits), std::move(boot)};
 }
 
 } // namespace sectan::diagnosis

@@ -11,6 +11,7 @@
 #include <sectan/diagnosis/data/window.hpp>
 #include <sectan/diagnosis/fit/ambiguity.hpp>
 #include <sectan/diagnosis/pipeline/run.hpp>
+#include <sectan/diagnosis/report/bootstrap.hpp>
 #include <sectan/diagnosis/report/gnuplot.hpp>
 #include <sectan/diagnosis/report/output.hpp>
 #include <sectan/diagnosis/report/units.hpp>
@@ -499,6 +500,7 @@ inline std::string verdict_words(const diagnosis_result& r, const html_options& 
         }
         h << "</table>\n";
     }
+    if (r.bootstrap) h << bootstrap_html(*r.bootstrap, o.channel_units, detail::html_escape, detail::fmt);
     if (!d.skipped.empty()) {
         h << "<p class='small'>Skipped: ";
         for (std::size_t i = 0; i < d.skipped.size(); ++i)

@@ -1,0 +1,173 @@
+// The bootstrap (pipeline/bootstrap.hpp): coverage of the true parameter over seeded synthetic
+// cases, a broken resampler failing that check, determinism across job counts, the moving-block
+// bootstrap of one run, the "formal errors not to be trusted" warning, the report keys.
+#include "diagnosis_catch.hpp"
+
+#include <sectan/diagnosis/pipeline/run.hpp>
+#include <sectan/diagnosis/report/json.hpp>
+#include <sectan/diagnosis/report/summary.hpp>
+#include <sectan/diagnosis/testing/synth.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace sectan::diagnosis;
+
+namespace {
+
+constexpr double true_c1 = 8000; // linear_damping.c1, N/(m/s)
+
+/// Small multi-run trials of a ship with linear damping, white + AR(1) noise.
+synth_config damping_case(unsigned long long seed, int runs = 6) {
+    synth_config cfg;
+    cfg.seed = seed;
+    cfg.effects = {{"linear_damping", {{"c1", true_c1}}}};
+    cfg.runs = runs;
+    cfg.samples = 600;
+    cfg.order_min = 120;
+    cfg.order_max = 240;
+    cfg.noise_white = 0.03;
+    cfg.noise_ar1 = 0.04;
+    return cfg;
+}
+
+diagnosis_options only(const char* effect, std::size_t resamples, double level = 0.9) {
+    diagnosis_options o;
+    o.effects = {effect};
+    o.pairs = false;
+    o.jobs = 2;
+    o.bootstrap.resamples = resamples;
+    o.bootstrap.level = level;
+    o.bootstrap.seed = 7;
+    return o;
+}
+
+/// The identity "resample": every run once. Each refit is the full fit, the interval a point.
+std::vector<std::size_t> no_resampling(std::mt19937_64&, std::size_t n) {
+    std::vector<std::size_t> idx(n);
+    for (std::size_t i = 0; i < n; ++i) idx[i] = i;
+    return idx;
+}
+
+} // namespace
+
+TEST_CASE("bootstrap: 95% run-level intervals cover the true damping in >= 90% of 30 seeded cases") {
+    constexpr int cases = 30;
+    int covered = 0, covered_broken = 0, covered_formal = 0;
+    for (int i = 0; i < cases; ++i) {
+        const auto cfg = damping_case(5000 + unsigned(i));
+        const auto s = synthesize(cfg);
+        const auto r = run_diagnosis(cfg.ship, s.data, only("linear_damping", 39, 0.95));
+        REQUIRE(r.bootstrap);
+        const auto& b = *r.bootstrap;
+        REQUIRE(b.method == "runs");
+        REQUIRE(b.params.size() == 1);
+        REQUIRE(b.usable == 39);
+        const auto& p = b.params[0];
+        covered += p.lo <= true_c1 && true_c1 <= p.hi;
+        covered_formal += std::abs(p.estimate - true_c1) <= 1.96 * p.formal_stderr;
+        // The check below must be able to fail: without resampling the interval is the point
+        // estimate, which (almost) never covers.
+        bootstrap_settings bs;
+        bs.resamples = 5;
+        bs.level = 0.95;
+        bs.draw = no_resampling;
+        const auto& c = r.findings.candidates[r.findings.verdict.candidate];
+        const auto bb = bootstrap_candidate(cfg.ship, r.data, c, r.findings.band, bs, 2);
+        covered_broken += bb.params[0].lo <= true_c1 && true_c1 <= bb.params[0].hi;
+        std::printf("case %2d: c1 %.0f, 95%% bootstrap [%.0f, %.0f] (stderr %.0f), formal +-%.0f\n", i, p.estimate, p.lo,
+                    p.hi, p.stderr_boot, p.formal_stderr);
+    }
+    std::printf("covered: bootstrap %d/%d, formal 95%% %d/%d, broken resampler %d/%d\n", covered, cases, covered_formal,
+                cases, covered_broken, cases);
+    CHECK(covered >= 27);                 // >= 90 %
+    CHECK(covered_broken < 27);           // the same check rejects a resampler that does not resample
+}
+
+TEST_CASE("bootstrap: the same seed gives the same resamples on 1 and 2 jobs; another seed others") {
+    const auto cfg = damping_case(42, 4);
+    const auto s = synthesize(cfg);
+    const auto r = run_diagnosis(cfg.ship, s.data, only("linear_damping", 12));
+    const auto& c = r.findings.candidates[r.findings.verdict.candidate];
+    bootstrap_settings bs;
+    bs.resamples = 12;
+    bs.seed = 7;
+    const auto one = bootstrap_candidate(cfg.ship, r.data, c, r.findings.band, bs, 1);
+    REQUIRE(r.bootstrap);
+    CHECK(one.draws == r.bootstrap->draws); // run_diagnosis ran it on 2 jobs
+    CHECK(one.params[0].lo == r.bootstrap->params[0].lo);
+    bs.seed = 8;
+    const auto other = bootstrap_candidate(cfg.ship, r.data, c, r.findings.band, bs, 2);
+    CHECK(other.draws != one.draws);
+    // The shrink's full value is the pipeline's (leave-one-run-out, recomputed from the runs).
+    CHECK(r.bootstrap->shrink == Catch::Approx(c.shrink).epsilon(1e-9));
+    CHECK(r.bootstrap->shrink_lo <= r.bootstrap->shrink_hi);
+    CHECK(r.bootstrap->seed == 7);
+    CHECK(r.bootstrap->resamples == 12);
+}
+
+TEST_CASE("bootstrap: one run is resampled in moving blocks longer than the noise's correlation") {
+    auto cfg = damping_case(77, 1);
+    cfg.samples = 1500;
+    const auto s = synthesize(cfg);
+    const auto r = run_diagnosis(cfg.ship, s.data, only("linear_damping", 20));
+    REQUIRE(r.bootstrap);
+    const auto& b = *r.bootstrap;
+    CHECK(b.method == "blocks");
+    // OU noise of 5 s correlation at ~1 s sampling: rho1 ~ 0.8, three correlation times >= 12.
+    CHECK(b.block_length >= 12);
+    CHECK(b.block_length <= 1500 / 4);
+    CHECK(b.units == (1500 + b.block_length - 1) / b.block_length);
+    CHECK(b.usable == 20);
+    CHECK(b.params[0].lo < b.params[0].hi);
+    CHECK(std::isfinite(b.shrink_lo));
+    CHECK(b.shrink_lo <= b.shrink_hi);
+}
+
+TEST_CASE("bootstrap: run-to-run model error makes the formal errors 'not to be trusted'") {
+    // The resistance differs by +-8 % from run to run; a common resistance_scale fits its mean,
+    // with a formal error from the noise alone. Whole-run resampling sees the spread.
+    synth_config cfg = damping_case(11, 6);
+    cfg.effects = {{"run_resistance", {{"spread", 0.08}}}};
+    const auto s = synthesize(cfg);
+    const auto r = run_diagnosis(cfg.ship, s.data, only("resistance_scale", 30));
+    REQUIRE(r.bootstrap);
+    const auto& p = r.bootstrap->params.at(0);
+    CHECK(p.stderr_boot > 2 * p.formal_stderr);
+    CHECK_FALSE(p.formal_trusted);
+    REQUIRE_FALSE(r.bootstrap->warnings.empty());
+    CHECK_THAT(r.bootstrap->warnings[0], SECTAN_CATCH_CONTAINS("resistance_scale.s") &&
+                                             SECTAN_CATCH_CONTAINS("formal errors are not to be trusted"));
+    // ... in the JSON report and the summary.
+    const auto j = to_json(r);
+    CHECK(j["bootstrap"]["params"][0]["formal_trusted"] == false);
+    CHECK(j["bootstrap"]["seed"] == 7);
+    CHECK(j["bootstrap"]["resamples"] == 30);
+    CHECK(j["bootstrap"]["method"] == "runs");
+    CHECK(j["bootstrap"]["draws"].size() == 30);
+    std::ostringstream out;
+    print_summary(r, out);
+    CHECK_THAT(out.str(), SECTAN_CATCH_CONTAINS("bootstrap (whole runs, 30 of 30 resamples refitted, seed 7)") &&
+                              SECTAN_CATCH_CONTAINS("warning: bootstrap standard error of resistance_scale.s"));
+}
+
+TEST_CASE("bootstrap: off by default, null in the report; bad settings are one-line errors") {
+    const auto cfg = damping_case(3, 3);
+    const auto s = synthesize(cfg);
+    const auto r = run_diagnosis(cfg.ship, s.data, only("linear_damping", 0));
+    CHECK_FALSE(r.bootstrap);
+    CHECK(to_json(r)["bootstrap"].is_null());
+    const auto& c = r.findings.candidates.at(0);
+    bootstrap_settings bs;
+    bs.resamples = 4;
+    bs.level = 1.5;
+    CHECK(input_error_of([&] { (void)bootstrap_candidate(cfg.ship, r.data, c, r.findings.band, bs); }) ==
+          "bootstrap level = 1.5 must lie in (0, 1)");
+    bs.level = 0.9;
+    bs.disagreement = 0.5;
+    CHECK(input_error_of([&] { (void)bootstrap_candidate(cfg.ship, r.data, c, r.findings.band, bs); }) ==
+          "bootstrap disagreement = 0.5 must exceed 1");
+}
