@@ -37,6 +37,9 @@ if(TARGET sectan-diagnose AND TARGET sectan-synth)
     diagnosis_cli(diagnosis_cli_run 0 "verdict: explained by engine_lag" ${_diag} --data ${_w}/lag.csv
         --model ${_w}/model.json --out ${_w}/lag.json --jobs 2)
     set_tests_properties(diagnosis_cli_run PROPERTIES DEPENDS diagnosis_cli_synth)
+    diagnosis_cli(diagnosis_cli_bootstrap 0 "bootstrap \\(whole runs, 20 of 20 resamples refitted, seed 3\\)" ${_diag}
+        --data ${_w}/lag.csv --model ${_w}/model.json --out ${_w}/lag_boot.json --jobs 2 --quiet --bootstrap 20 --seed 3)
+    set_tests_properties(diagnosis_cli_bootstrap PROPERTIES DEPENDS diagnosis_cli_synth)
     diagnosis_cli(diagnosis_cli_empty 1 "error: .*empty.csv:1:1: empty file" ${_diag} --data ${_data}/empty.csv
         --model ${_data}/model.json --out ${_w}/x.json)
     diagnosis_cli(diagnosis_cli_missing_column 1 "missing_speed.csv:1:1: missing required column 'speed'" ${_diag}

@@ -54,11 +54,20 @@ std::vector<std::size_t> no_resampling(std::mt19937_64&, std::size_t n) {
 
 } // namespace
 
+TEST_CASE("bootstrap: Student's t quantiles and the expanded tail") {
+    CHECK(detail::student_t_upper(0.025, 5) == Catch::Approx(2.5706).margin(1e-3));
+    CHECK(detail::student_t_upper(0.05, 2) == Catch::Approx(2.9200).margin(1e-3));
+    CHECK(detail::student_t_upper(0.025, 1) == Catch::Approx(12.706).margin(1e-2));
+    CHECK(detail::expanded_tail(0.95, 100000) == Catch::Approx(0.025).margin(1e-4));
+    // 6 runs: sqrt(6/5) * 2.5706 = 2.816 -> Phi(-2.816) = 0.00243
+    CHECK(detail::expanded_tail(0.95, 6) == Catch::Approx(0.00243).margin(2e-5));
+}
+
 TEST_CASE("bootstrap: 95% run-level intervals cover the true damping in >= 90% of 30 seeded cases") {
     constexpr int cases = 30;
     int covered = 0, covered_broken = 0, covered_formal = 0;
     for (int i = 0; i < cases; ++i) {
-        const auto cfg = damping_case(5000 + unsigned(i));
+        const auto cfg = damping_case(5000 + unsigned(i), 10);
         const auto s = synthesize(cfg);
         const auto r = run_diagnosis(cfg.ship, s.data, only("linear_damping", 39, 0.95));
         REQUIRE(r.bootstrap);
@@ -117,8 +126,10 @@ TEST_CASE("bootstrap: one run is resampled in moving blocks longer than the nois
     REQUIRE(r.bootstrap);
     const auto& b = *r.bootstrap;
     CHECK(b.method == "blocks");
-    // OU noise of 5 s correlation at ~1 s sampling: rho1 ~ 0.8, three correlation times >= 12.
+    // At least n^(1/3) = 11.4 samples; white + OU (5 s) noise at ~1 s: rho1 ~ 0.5, 3 correlation
+    // times ~ 5 samples, so n^(1/3) decides.
     CHECK(b.block_length >= 12);
+    CHECK(b.block_length <= 20);
     CHECK(b.block_length <= 1500 / 4);
     CHECK(b.units == (1500 + b.block_length - 1) / b.block_length);
     CHECK(b.usable == 20);

@@ -48,13 +48,14 @@ int main(int argc, char** argv) {
     std::string model_out;
     app.add_option("--model-out", model_out,
                    "recalibrated model to write (JSON schema sectan.surge_model/1: nominal plus the verdict's effects)");
-    std::size_t bootstrap = 0;
+    std::size_t bootstrap = 200; // KVLCC2: +60 % run time at 200 (docs/kvlcc2.md)
     std::uint64_t seed = 1;
     app.add_option("--bootstrap", bootstrap,
-                   "resamples of the verdict's candidate (whole runs; moving blocks with one run) for percentile "
+                   "resamples of the verdict's candidate (whole runs; moving blocks with one run) for "
                    "intervals beside the formal errors; 0: none")
+        ->capture_default_str()
         ->check(CLI::Range(std::size_t(0), std::size_t(100000)));
-    app.add_option("--seed", seed, "seed of the bootstrap's resamples (the report states it)");
+    app.add_option("--seed", seed, "seed of the bootstrap's resamples (the report states it)")->capture_default_str();
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -7,8 +7,9 @@
 // - one run: the full fit's residual in moving blocks (Kuensch 1989), added back to the fitted
 //   speed; the block length keeps the residual's correlation inside a block (block_length()).
 // Each resample is refitted from the full-data fit (a warm start), with each run's start held in
-// its band, at full resolution. Intervals are percentile intervals at `level`; the standard error
-// is the standard deviation of the refits. The held-out shrink is resampled over the same units
+// its band, at full resolution. Intervals are expanded percentile intervals at `level` (the
+// percentile read further out with few runs: expanded_tail()); the standard error is the
+// standard deviation of the refits. The held-out shrink is resampled over the same units
 // without refitting: each run's held-out error is already a prediction by parameters that did
 // not see it (leave-one-run-out or the holdout file), so resampling runs resamples the score.
 //
@@ -18,6 +19,7 @@
 
 #include <sectan/diagnosis/fit/evaluate.hpp>
 #include <sectan/diagnosis/fit/holdout.hpp>
+#include <sectan/diagnosis/fit/scale.hpp>
 #include <sectan/diagnosis/pipeline/bootstrap_settings.hpp>
 #include <sectan/diagnosis/pipeline/diagnose.hpp>
 #include <sectan/diagnosis/pipeline/parallel.hpp>
@@ -49,6 +51,7 @@ struct bootstrap_result {
     double level = 0;
     std::size_t units = 0;             ///< runs, or blocks per resample
     std::size_t block_length = 0;      ///< samples per block ("blocks" only)
+    double tail = NAN;                 ///< each interval end is this percentile (expanded_tail())
     std::vector<bootstrap_param> params;
     std::vector<std::vector<double>> draws; ///< per resample: the refitted parameters (empty: the refit failed)
     double shrink = NAN, shrink_lo = NAN, shrink_hi = NAN;
@@ -72,6 +75,37 @@ namespace detail {
     mean /= double(x.size());
     for (double v : x) s += (v - mean) * (v - mean);
     return std::sqrt(s / double(x.size() - 1));
+}
+
+/// Upper quantile t with P(T > t) = p of Student's t with nu degrees of freedom: bisection on
+/// the CDF by Simpson's rule (by hand: no Debian package we use offers it; Boost.Math is not a
+/// dependency). Accurate to ~1e-6 for nu >= 1 and p >= 1e-4.
+[[nodiscard]] inline double student_t_upper(double p, double nu) {
+    const double c = std::exp(std::lgamma((nu + 1) / 2) - std::lgamma(nu / 2)) / std::sqrt(nu * std::acos(-1.0));
+    auto tail = [&](double t) { // P(T > t) = 1/2 - int_0^t f
+        constexpr int n = 2000;
+        const double h = t / n;
+        auto f = [&](double x) { return c * std::pow(1 + x * x / nu, -(nu + 1) / 2); };
+        double s = f(0) + f(t);
+        for (int i = 1; i < n; ++i) s += (i % 2 ? 4 : 2) * f(i * h);
+        return 0.5 - s * h / 3;
+    };
+    double lo = 0, hi = 1e3;
+    for (int i = 0; i < 60; ++i) (tail((lo + hi) / 2) > p ? lo : hi) = (lo + hi) / 2;
+    return (lo + hi) / 2;
+}
+
+/// The tail probability the percentiles are read at for a two-sided `level` with n resampling
+/// units: the expanded percentile interval (Hesterberg 2015, "What teachers should know about the
+/// bootstrap"). With few units a plain percentile interval is too narrow twice over: the
+/// bootstrap spread is sqrt((n-1)/n) of the true one, and the spread itself is uncertain
+/// (Student's t with n-1 degrees of freedom); so read it at Phi(-sqrt(n/(n-1)) t_{n-1}).
+[[nodiscard]] inline double expanded_tail(double level, std::size_t n) {
+    const double a = (1 - level) / 2;
+    if (n < 2) return a;
+    const double nu = double(n - 1);
+    const double z = std::sqrt(double(n) / nu) * student_t_upper(a, nu);
+    return 0.5 * std::erfc(z / std::sqrt(2.0));
 }
 
 inline std::mt19937_64 resample_rng(std::uint64_t seed, std::size_t i, std::uint32_t stream) {
@@ -141,7 +175,7 @@ inline void bootstrap_shrink(const heldout_units& u, const bootstrap_settings& s
         x.push_back(shrink_of(u.block > 0 ? detail::block_indices(rng, all.size(), u.block, s.draw) : s.draw(rng, all.size())));
     }
     std::sort(x.begin(), x.end());
-    const double a = (1 - s.level) / 2;
+    const double a = detail::expanded_tail(s.level, u.block > 0 ? (all.size() + u.block - 1) / u.block : all.size());
     out.shrink_lo = detail::percentile(x, a);
     out.shrink_hi = detail::percentile(x, 1 - a);
 }
@@ -252,7 +286,8 @@ inline std::vector<double> predicted_residual(const nominal_model& m, const tria
         if (f.usable) out.draws[i] = f.theta;
     });
     const auto keys = c.spec.keys();
-    const double a = (1 - s.level) / 2;
+    out.tail = detail::expanded_tail(s.level, out.units);
+    const double a = out.tail;
     for (std::size_t q = 0; q < keys.size(); ++q) {
         std::vector<double> x;
         for (const auto& d : out.draws)
@@ -269,8 +304,8 @@ inline std::vector<double> predicted_residual(const nominal_model& m, const tria
         p.formal_trusted = ratio <= s.disagreement && ratio >= 1 / s.disagreement;
         if (!p.formal_trusted)
             out.warnings.push_back(sectan::message(
-                "bootstrap standard error of ", p.key, " (+-", p.stderr_boot, ") is ", ratio, " times the formal one (+-",
-                p.formal_stderr, "): the formal errors are not to be trusted"));
+                "bootstrap standard error of ", p.key, " (+-", detail::g3(p.stderr_boot), ") is ", detail::g3(ratio),
+                " times the formal one (+-", detail::g3(p.formal_stderr), "): the formal errors are not to be trusted"));
         out.params.push_back(p);
         out.usable = x.size();
     }

@@ -7,7 +7,8 @@
 // Steps, in order, each done once: screening of the data (and holdout) file (data/screen.hpp)
 // and the refusal of what the models cannot take (data/admissible.hpp); the leave-one-run-out diagnosis (diagnose.hpp); when
 // o.holdout is set, every candidate is rescored on the holdout trials and ranked again; the
-// ambiguity search (fit/ambiguity.hpp) on the final ranking; the verdict (verdict.hpp). The
+// ambiguity search (fit/ambiguity.hpp) on the final ranking; the verdict (verdict.hpp); with
+// o.bootstrap.resamples > 0, the bootstrap of the verdict's candidate (bootstrap.hpp). The
 // result is built at the end and never changed: the reports (report/) only read it.
 #pragma once
 

@@ -36,6 +36,7 @@ namespace sectan::diagnosis {
             {"usable", b.usable},
             {"seed", b.seed},
             {"level", b.level},
+            {"tail", num(b.tail)},
             {"units", b.units},
             {"block_length", b.method == "blocks" ? nlohmann::json(b.block_length) : nlohmann::json(nullptr)},
             {"params", params},
@@ -47,7 +48,7 @@ namespace sectan::diagnosis {
 /// The CLI summary's bootstrap lines.
 inline void print_bootstrap(const bootstrap_result& b, std::ostream& out) {
     char buf[256];
-    std::snprintf(buf, sizeof buf, "bootstrap (%s, %zu of %zu resamples refitted, seed %llu): %.0f%% percentile intervals\n",
+    std::snprintf(buf, sizeof buf, "bootstrap (%s, %zu of %zu resamples refitted, seed %llu): %.0f%% expanded percentile intervals\n",
                   b.method == "runs" ? "whole runs" : "moving blocks", b.usable, b.resamples,
                   static_cast<unsigned long long>(b.seed), 100 * b.level);
     out << buf;
@@ -74,7 +75,8 @@ template <class Escape, class Fmt>
       << (b.method == "runs" ? "whole runs resampled with replacement"
                              : "the residual resampled in moving blocks of " + std::to_string(b.block_length) + " samples")
       << ", refitted from the full fit; " << b.usable << " of " << b.resamples << " resamples refitted, seed " << b.seed
-      << ". " << fmt("%.0f", 100 * b.level) << "% percentile intervals beside the formal (Ceres) standard errors.</p>\n";
+      << ". " << fmt("%.0f", 100 * b.level) << "% intervals (expanded percentile: the " << fmt("%.3g", 100 * b.tail)
+      << "% and " << fmt("%.4g", 100 - 100 * b.tail) << "% points of the refits) beside the formal (Ceres) standard errors.</p>\n";
     for (const auto& w : b.warnings) h << "<div class='warn'><b>Uncertainty:</b> " << escape(w) << "</div>\n";
     h << "<table><tr><th class='l'>parameter</th><th>estimate</th><th>formal stderr</th><th>bootstrap stderr</th>"
          "<th>interval</th><th class='l'>formal errors</th></tr>\n";
