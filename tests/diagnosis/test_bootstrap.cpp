@@ -8,6 +8,7 @@
 #include <sectan/diagnosis/report/summary.hpp>
 #include <sectan/diagnosis/testing/synth.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -20,7 +21,7 @@ namespace {
 
 constexpr double true_c1 = 8000; // linear_damping.c1, N/(m/s)
 
-/// Small multi-run trials of a ship with linear damping, white + AR(1) noise.
+/// Small multi-run trials of a ship with linear damping, white + AR(1) (OU, 5 s) noise.
 synth_config damping_case(unsigned long long seed, int runs = 6) {
     synth_config cfg;
     cfg.seed = seed;
@@ -29,8 +30,8 @@ synth_config damping_case(unsigned long long seed, int runs = 6) {
     cfg.samples = 600;
     cfg.order_min = 120;
     cfg.order_max = 240;
-    cfg.noise_white = 0.03;
-    cfg.noise_ar1 = 0.04;
+    cfg.noise_white = 0.05;
+    cfg.noise_ar1 = 0.06;
     return cfg;
 }
 
@@ -66,6 +67,7 @@ TEST_CASE("bootstrap: Student's t quantiles and the expanded tail") {
 TEST_CASE("bootstrap: 95% run-level intervals cover the true damping in >= 90% of 30 seeded cases") {
     constexpr int cases = 30;
     int covered = 0, covered_broken = 0, covered_formal = 0;
+    double sum = 0, sum2 = 0, sum_se = 0;
     for (int i = 0; i < cases; ++i) {
         const auto cfg = damping_case(5000 + unsigned(i), 10);
         const auto s = synthesize(cfg);
@@ -77,6 +79,7 @@ TEST_CASE("bootstrap: 95% run-level intervals cover the true damping in >= 90% o
         REQUIRE(b.usable == 39);
         const auto& p = b.params[0];
         covered += p.lo <= true_c1 && true_c1 <= p.hi;
+        sum += p.estimate, sum2 += p.estimate * p.estimate, sum_se += p.stderr_boot;
         covered_formal += std::abs(p.estimate - true_c1) <= 1.96 * p.formal_stderr;
         // The check below must be able to fail: without resampling the interval is the point
         // estimate, which (almost) never covers.
@@ -90,8 +93,9 @@ TEST_CASE("bootstrap: 95% run-level intervals cover the true damping in >= 90% o
         std::printf("case %2d: c1 %.0f, 95%% bootstrap [%.0f, %.0f] (stderr %.0f), formal +-%.0f\n", i, p.estimate, p.lo,
                     p.hi, p.stderr_boot, p.formal_stderr);
     }
-    std::printf("covered: bootstrap %d/%d, formal 95%% %d/%d, broken resampler %d/%d\n", covered, cases, covered_formal,
-                cases, covered_broken, cases);
+    std::printf("covered: bootstrap %d/%d, formal 95%% %d/%d, broken resampler %d/%d; estimates %.1f +- %.1f, mean "
+                "bootstrap stderr %.1f\n", covered, cases, covered_formal, cases, covered_broken, cases, sum / cases,
+                std::sqrt(std::max(sum2 / cases - sum * sum / cases / cases, 0.0)), sum_se / cases);
     CHECK(covered >= 27);                 // >= 90 %
     CHECK(covered_broken < 27);           // the same check rejects a resampler that does not resample
 }
