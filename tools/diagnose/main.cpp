@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
     std::string model_out;
     app.add_option("--model-out", model_out,
                    "recalibrated model to write (JSON schema sectan.surge_model/1: nominal plus the verdict's effects)");
-    std::size_t bootstrap = 200; // KVLCC2: 1.8x the CPU time of the diagnosis alone (docs/kvlcc2.md)
+    std::size_t bootstrap = 200; // KVLCC2: 1.6-1.8x the CPU time of the diagnosis alone (docs/kvlcc2.md)
     std::uint64_t seed = 1;
     app.add_option("--bootstrap", bootstrap,
                    "resamples of the verdict's candidate (whole runs; moving blocks with one run) for "

@@ -305,7 +305,8 @@ inline std::vector<double> predicted_residual(const nominal_model& m, const tria
         if (!p.formal_trusted)
             out.warnings.push_back(sectan::message(
                 "bootstrap standard error of ", p.key, " (+-", detail::g3(p.stderr_boot), ") is ", detail::g3(ratio),
-                " times the formal one (+-", detail::g3(p.formal_stderr), "): the formal errors are not to be trusted"));
+                " times the formal one (+-", detail::g3(p.formal_stderr), "): the formal errors are not to be trusted",
+                ratio < 1 ? " (nor, from few runs, a bootstrap spread below them: it may be the bootstrap's own noise)" : ""));
         out.params.push_back(p);
         out.usable = x.size();
     }
