@@ -157,8 +157,8 @@ struct heldout_units {
     std::size_t block = 0; ///< 0: the units are runs; else samples, resampled in blocks this long
 };
 
-/// The full shrink and its percentile interval, 1 - gap_c / gap_nominal over s.resamples
-/// resamples of u's units.
+/// The full shrink and its expanded percentile interval, 1 - gap_c / gap_nominal over
+/// s.resamples resamples of u's units.
 inline void bootstrap_shrink(const heldout_units& u, const bootstrap_settings& s, bootstrap_result& out) {
     auto shrink_of = [&](const std::vector<std::size_t>& idx) {
         double rc = 0, rn = 0, n = 0;
