@@ -7,7 +7,8 @@
 // Steps, in order, each done once: screening of the data (and holdout) file (data/screen.hpp)
 // and the refusal of what the models cannot take (data/admissible.hpp); the leave-one-run-out diagnosis (diagnose.hpp); when
 // o.holdout is set, every candidate is rescored on the holdout trials and ranked again; the
-// ambiguity search (fit/ambiguity.hpp) on the final ranking; the verdict (verdict.hpp). The
+// ambiguity search (fit/ambiguity.hpp) on the final ranking; the verdict (verdict.hpp); with
+// o.bootstrap.resamples > 0, the bootstrap of the verdict's candidate (bootstrap.hpp). The
 // result is built at the end and never changed: the reports (report/) only read it.
 #pragma once
 
@@ -16,6 +17,7 @@
 #include <sectan/diagnosis/fit/ambiguity.hpp>
 #include <sectan/diagnosis/fit/holdout.hpp>
 #include <sectan/diagnosis/fit/refit.hpp>
+#include <sectan/diagnosis/pipeline/bootstrap.hpp>
 #include <sectan/diagnosis/pipeline/diagnose.hpp>
 #include <sectan/diagnosis/pipeline/options.hpp>
 #include <sectan/diagnosis/pipeline/verdict.hpp>
@@ -37,6 +39,7 @@ struct diagnosis_result {
     const trial_data data;                        ///< the data file's trials as diagnosed, after screening (drawn by the HTML report)
     const screening screened;                     ///< samples excluded (or, with keep_outliers, only found) in data and holdout
     const std::vector<run_refit> refits;          ///< the verdict's candidate (else the best) refitted per run
+    const std::optional<bootstrap_result> bootstrap; ///< the same candidate bootstrapped (options.bootstrap.resamples > 0)
 
     [[nodiscard]] const diagnosis_verdict& verdict() const { return findings.verdict; }
     /// "holdout file" or "leave-one-run-out" (the report's `heldout_method`).
@@ -81,8 +84,16 @@ inline holdout_summary holdout_step(diagnosis& d, const nominal_model& m, const 
     d.verdict = with_ambiguity(decide_verdict(d, o, hs ? " (on the data file)" : ""), d.candidates, amb);
     auto refits = d.candidates.empty() ? std::vector<run_refit>{}
                                        : refit_per_run(m, used, d.candidates[d.verdict.candidate], &d.band);
+    std::optional<bootstrap_result> boot;
+    if (o.bootstrap.resamples > 0 && !d.candidates.empty()) {
+        const auto& c = d.candidates[d.verdict.candidate];
+        std::optional<heldout_units> units;
+        if (c.usable && !c.heldout_run_rms.empty())
+            units = heldout_units_of(m, used, d, c, holdout ? &*holdout : nullptr, hs ? &*hs : nullptr, o.bootstrap.block);
+        boot = bootstrap_candidate(m, used, c, d.band, o.bootstrap, o.jobs, units);
+    }
     return {std::move(d),   std::move(hs),    std::move(amb), static_cast<const diagnose_options&>(o),
-            std::move(used), std::move(found), std::move(refits)};
+            std::move(used), std::move(found), std::move(refits), std::move(boot)};
 }
 
 } // namespace sectan::diagnosis
