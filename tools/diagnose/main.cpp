@@ -47,6 +47,13 @@ int main(int argc, char** argv) {
     std::string model_out;
     app.add_option("--model-out", model_out,
                    "recalibrated model to write (JSON schema sectan.surge_model/1: nominal plus the verdict's effects)");
+    bool no_discrepancy = false;
+    std::size_t discrepancy_segments = 20;
+    app.add_flag("--no-discrepancy", no_discrepancy,
+                 "skip the spline of what the verdict's model misses (fitted when unexplained or spans remain)");
+    app.add_option("--discrepancy-segments", discrepancy_segments,
+                   "B-spline segments of the discrepancy against speed (against time: twice this; default 20)")
+        ->check(CLI::Range(std::size_t(4), std::size_t(200)));
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -75,6 +82,9 @@ int main(int argc, char** argv) {
         }
         opt.jobs = jobs;
         opt.keep_outliers = keep_outliers;
+        opt.discrepancy.enabled = !no_discrepancy;
+        opt.discrepancy.speed.segments = discrepancy_segments;
+        opt.discrepancy.time.segments = 2 * discrepancy_segments;
         const auto model = dg::read_model(model_path);
         const auto data = columns(dg::read_trial_csv(data_path));
         (void)dg::term_channels(data, terms); // unknown --channels fail before any work

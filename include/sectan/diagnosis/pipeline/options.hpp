@@ -5,6 +5,7 @@
 
 #include <sectan/diagnosis/data/csv.hpp>
 #include <sectan/diagnosis/fit/ambiguity.hpp>
+#include <sectan/diagnosis/fit/discrepancy.hpp>
 #include <sectan/diagnosis/fit/spans.hpp>
 #include <sectan/diagnosis/model/effects.hpp>
 
@@ -43,6 +44,9 @@ struct diagnosis_options : diagnose_options {
     std::optional<trial_data> holdout;
     /// Keep what the screening (data/screen.hpp) finds, reporting it only (`--keep-outliers`).
     bool keep_outliers = false;
+    /// The non-parametric discrepancy fitted when the verdict is unexplained or leaves residual
+    /// spans (fit/discrepancy.hpp; `--no-discrepancy`, `--discrepancy-segments`).
+    discrepancy_settings discrepancy;
 };
 
 } // namespace sectan::diagnosis

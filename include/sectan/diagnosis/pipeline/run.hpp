@@ -7,7 +7,8 @@
 // Steps, in order, each done once: screening of the data (and holdout) file (data/screen.hpp)
 // and the refusal of what the models cannot take (data/admissible.hpp); the leave-one-run-out diagnosis (diagnose.hpp); when
 // o.holdout is set, every candidate is rescored on the holdout trials and ranked again; the
-// ambiguity search (fit/ambiguity.hpp) on the final ranking; the verdict (verdict.hpp). The
+// ambiguity search (fit/ambiguity.hpp) on the final ranking; the verdict (verdict.hpp); per-run
+// refits and, when something is left unexplained, the discrepancy (fit/discrepancy.hpp). The
 // result is built at the end and never changed: the reports (report/) only read it.
 #pragma once
 
@@ -37,6 +38,9 @@ struct diagnosis_result {
     const trial_data data;                        ///< the data file's trials as diagnosed, after screening (drawn by the HTML report)
     const screening screened;                     ///< samples excluded (or, with keep_outliers, only found) in data and holdout
     const std::vector<run_refit> refits;          ///< the verdict's candidate (else the best) refitted per run
+    /// What the verdict's model (the nominal one when unexplained) misses, as a smooth force;
+    /// set when the verdict is unexplained or leaves residual spans (discrepancy_step).
+    const std::optional<discrepancy_result> discrepancy;
 
     [[nodiscard]] const diagnosis_verdict& verdict() const { return findings.verdict; }
     /// "holdout file" or "leave-one-run-out" (the report's `heldout_method`).
@@ -61,6 +65,18 @@ inline holdout_summary holdout_step(diagnosis& d, const nominal_model& m, const 
     return s;
 }
 
+/// The discrepancy (fit/discrepancy.hpp) of the nominal model when the verdict is unexplained,
+/// of the verdict's candidate when it is explained but leaves residual spans; else nothing.
+inline std::optional<discrepancy_result> discrepancy_step(const diagnosis& d, const nominal_model& m,
+                                                          const trial_data& data, const discrepancy_settings& s) {
+    const auto& v = d.verdict;
+    if (!s.enabled) return std::nullopt;
+    if (v.status == verdict_status::unexplained) return fit_discrepancy(m, data, nullptr, s);
+    if (v.status == verdict_status::explained && v.residual_spans > 0 && v.candidate < d.candidates.size())
+        return fit_discrepancy(m, data, &d.candidates[v.candidate], s);
+    return std::nullopt;
+}
+
 } // namespace detail
 
 /// Fit, hold-out (or leave-one-run-out) validation, ambiguity and verdict of `data` against `m`.
@@ -81,8 +97,9 @@ inline holdout_summary holdout_step(diagnosis& d, const nominal_model& m, const 
     d.verdict = with_ambiguity(decide_verdict(d, o, hs ? " (on the data file)" : ""), d.candidates, amb);
     auto refits = d.candidates.empty() ? std::vector<run_refit>{}
                                        : refit_per_run(m, used, d.candidates[d.verdict.candidate], &d.band);
+    auto disc = detail::discrepancy_step(d, m, used, o.discrepancy);
     return {std::move(d),   std::move(hs),    std::move(amb), static_cast<const diagnose_options&>(o),
-            std::move(used), std::move(found), std::move(refits)};
+            std::move(used), std::move(found), std::move(refits), std::move(disc)};
 }
 
 } // namespace sectan::diagnosis

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <sectan/diagnosis/pipeline/run.hpp>
+#include <sectan/diagnosis/report/discrepancy.hpp>
 #include <sectan/diagnosis/report/output.hpp>
 #include <sectan/error.hpp>
 
@@ -161,6 +162,7 @@ inline nlohmann::json candidate_json(const candidate_result& c) {
     for (const auto& run : r.data.runs) report["run_time_offsets"][run.label] = run.t_offset;
     report["heldout_method"] = r.heldout_method();
     if (r.holdout) report["holdout"] = to_json(*r.holdout);
+    report["discrepancy"] = discrepancy_json(r);
     return report;
 }
 

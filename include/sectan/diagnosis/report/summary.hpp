@@ -2,6 +2,7 @@
 #pragma once
 
 #include <sectan/diagnosis/pipeline/run.hpp>
+#include <sectan/diagnosis/report/discrepancy.hpp>
 
 #include <cstdio>
 #include <ostream>
@@ -95,6 +96,7 @@ inline void print_summary(const diagnosis_result& r, std::ostream& out) {
         if (sc.samples.size() > 10) out << "  ... " << sc.samples.size() - 10 << " more in the report\n";
     }
     if (r.holdout) out << "held-out metrics from " << r.holdout->runs.size() << " run(s) of " << r.holdout->source << '\n';
+    print_discrepancy_summary(r, out);
 }
 
 } // namespace sectan::diagnosis
