@@ -152,6 +152,19 @@ if(TARGET sectan-diagnose AND TARGET sectan-synth)
         REJECT "InitGoogleLogging" CMD ${_run} --out ${_w}/progress.json)
     diagnosis_cli_files(diagnosis_cli_quiet RC 0 EXPECT "^$" CMD ${_run} --out ${_w}/quiet.json --quiet)
     include("${CMAKE_CURRENT_SOURCE_DIR}/cli_derive_model_out.cmake")
+
+    # The discrepancy (fit/discrepancy.hpp): a withheld hump leaves the verdict unexplained, the
+    # summary gives the spline's size and where its band excludes zero; --no-discrepancy: no line.
+    add_test(NAME diagnosis_cli_discrepancy_data COMMAND ${_synth} --out ${_w}/hump.csv --model-out
+        ${_w}/hump_model.json --effect hump:amplitude=5e4,speed=7.5,width=0.8 --samples 1500 --seed 9)
+    set_tests_properties(diagnosis_cli_discrepancy_data PROPERTIES LABELS diagnosis FIXTURES_SETUP diagnosis_cli_hump)
+    set(_hump ${_diag} --data ${_w}/hump.csv --model ${_w}/hump_model.json --effects sensor_bias --quiet)
+    diagnosis_cli(diagnosis_cli_discrepancy 0
+        "verdict: unexplained.*discrepancy of the nominal model against speed: max \|D\| [0-9.e+]+ N at [0-9.]+ m/s \([0-9.]+% of the nominal resistance there\); band excludes zero on [0-9.]+% of"
+        ${_hump} --out ${_w}/hump.json)
+    diagnosis_cli_files(diagnosis_cli_no_discrepancy RC 0 EXPECT "verdict: unexplained" REJECT "discrepancy of the"
+        CMD ${_hump} --out ${_w}/hump_off.json --no-discrepancy)
+    set_tests_properties(diagnosis_cli_discrepancy diagnosis_cli_no_discrepancy PROPERTIES FIXTURES_REQUIRED diagnosis_cli_hump)
 endif()
 
 # The CSV reader's fuzz target (libFuzzer with clang; a replay driver otherwise).

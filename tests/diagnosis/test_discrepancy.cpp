@@ -36,7 +36,9 @@ double coverage(const pspline_fit& f, F truth) {
 
 TEST_CASE("a withheld resistance hump is recovered against speed within the band") {
     const double a = 5e4, u0 = 7.5, w = 0.8;
-    const auto cfg = trials({{"hump", {{"amplitude", a}, {"speed", u0}, {"width", w}}}}, 3);
+    const auto seed = GENERATE(3ull, 13ull, 23ull);
+    CAPTURE(seed);
+    const auto cfg = trials({{"hump", {{"amplitude", a}, {"speed", u0}, {"width", w}}}}, seed);
     const auto s = synthesize(cfg);
     const auto r = fit_discrepancy(cfg.ship, s.data, nullptr);
     REQUIRE(r.speed.fit);
@@ -55,7 +57,9 @@ TEST_CASE("a withheld resistance hump is recovered against speed within the band
 
 TEST_CASE("a withheld periodic force is recovered against time within each run's band") {
     const double a = 4e4, period = 900;
-    const auto cfg = trials({{"periodic_force", {{"amplitude", a}, {"period", period}}}}, 4);
+    const auto seed = GENERATE(4ull, 14ull, 24ull);
+    CAPTURE(seed);
+    const auto cfg = trials({{"periodic_force", {{"amplitude", a}, {"period", period}}}}, seed);
     const auto s = synthesize(cfg);
     const auto r = fit_discrepancy(cfg.ship, s.data, nullptr);
     REQUIRE(r.time.size() == s.data.runs.size());
@@ -69,7 +73,7 @@ TEST_CASE("a withheld periodic force is recovered against time within each run's
 }
 
 TEST_CASE("with nothing withheld the bands contain zero nearly everywhere, also under AR(1) noise") {
-    for (unsigned long long seed : {5ull, 6ull}) {
+    for (unsigned long long seed : {5ull, 6ull, 15ull, 16ull}) {
         auto cfg = trials({}, seed);
         cfg.noise_white = 0.03;
         cfg.noise_ar1 = 0.04;
@@ -92,7 +96,9 @@ TEST_CASE("with nothing withheld the bands contain zero nearly everywhere, also 
 TEST_CASE("the verdict's effects are taken out: an explained force leaves no discrepancy") {
     // linear_damping withheld, and its fitted candidate given to the discrepancy.
     const double c1 = 2e4;
-    const auto cfg = trials({{"linear_damping", {{"c1", c1}}}}, 7);
+    const auto seed = GENERATE(7ull, 17ull);
+    CAPTURE(seed);
+    const auto cfg = trials({{"linear_damping", {{"c1", c1}}}}, seed);
     const auto s = synthesize(cfg);
     const auto nominal = fit_discrepancy(cfg.ship, s.data, nullptr);
     REQUIRE(nominal.speed.fit);
