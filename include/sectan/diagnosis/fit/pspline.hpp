@@ -164,7 +164,7 @@ inline double integrated_autocorrelation(const Eigen::VectorXd& e, const std::ve
         for (std::size_t k = 0; k < trials.size(); ++k) {
             const double d = 1 - tau * trials[k].edf / double(n);
             const double gcv = d > 0 ? trials[k].rss / double(n) / (d * d) : std::numeric_limits<double>::infinity();
-            if (gcv < best) best = gcv, b = k;
+            if (std::isfinite(trials[k].edf) && gcv < best) best = gcv, b = k; // NaN: a near-singular system
         }
         return b == 0 && !std::isfinite(best) ? trials.size() - 1 : b;
     };

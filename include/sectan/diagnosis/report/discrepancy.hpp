@@ -137,8 +137,9 @@ inline void print_discrepancy_summary(const diagnosis_result& r, std::ostream& o
         const auto& f = *x.speed.fit;
         const std::size_t k = f.argmax_abs();
         const double res = detail::nominal_resistance(r.findings.model, f.grid[k]);
-        out << "max |D| " << detail::g4(std::abs(f.estimate[k])) << " N at " << detail::g4(f.grid[k]) << " m/s ("
-            << detail::g4(100 * std::abs(f.estimate[k]) / std::abs(res)) << "% of the nominal resistance there); band ";
+        out << "max |D| " << detail::g4(std::abs(f.estimate[k])) << " N at " << detail::g4(f.grid[k]) << " m/s";
+        if (res != 0) out << " (" << detail::g4(100 * std::abs(f.estimate[k] / res)) << "% of the nominal resistance there)";
+        out << "; band ";
         const auto ex = f.zero_excluded_ranges();
         if (ex.empty()) out << "contains zero everywhere";
         else {
