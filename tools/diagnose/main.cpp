@@ -59,6 +59,13 @@ int main(int argc, char** argv) {
         ->capture_default_str()
         ->check(CLI::Range(std::size_t(0), std::size_t(100000)));
     app.add_option("--seed", seed, "seed of the bootstrap's resamples (the report states it)")->capture_default_str();
+    bool no_discrepancy = false;
+    std::size_t discrepancy_segments = 20;
+    app.add_flag("--no-discrepancy", no_discrepancy,
+                 "skip the spline of what the verdict's model misses (fitted when unexplained or spans remain)");
+    app.add_option("--discrepancy-segments", discrepancy_segments,
+                   "B-spline segments of the discrepancy against speed (against time: twice this; default 20)")
+        ->check(CLI::Range(std::size_t(4), std::size_t(200)));
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -90,6 +97,9 @@ int main(int argc, char** argv) {
         opt.keep_outliers = keep_outliers;
         opt.bootstrap.resamples = bootstrap;
         opt.bootstrap.seed = seed;
+        opt.discrepancy.enabled = !no_discrepancy;
+        opt.discrepancy.speed.segments = discrepancy_segments;
+        opt.discrepancy.time.segments = 2 * discrepancy_segments;
         const auto model = dg::read_model(model_path);
         const auto data = columns(dg::read_trial_csv(data_path));
         (void)dg::term_channels(data, terms); // unknown --channels fail before any work

@@ -5,6 +5,7 @@
 
 #include <sectan/diagnosis/data/csv.hpp>
 #include <sectan/diagnosis/fit/ambiguity.hpp>
+#include <sectan/diagnosis/fit/discrepancy.hpp>
 #include <sectan/diagnosis/fit/spans.hpp>
 #include <sectan/diagnosis/model/effects.hpp>
 #include <sectan/diagnosis/pipeline/bootstrap_settings.hpp>
@@ -46,6 +47,9 @@ struct diagnosis_options : diagnose_options {
     bool keep_outliers = false;
     /// Bootstrap of the verdict's candidate (`--bootstrap N --seed S`; pipeline/bootstrap.hpp).
     bootstrap_settings bootstrap;
+    /// The non-parametric discrepancy fitted when the verdict is unexplained or leaves residual
+    /// spans (fit/discrepancy.hpp; `--no-discrepancy`, `--discrepancy-segments`).
+    discrepancy_settings discrepancy;
 };
 
 } // namespace sectan::diagnosis

@@ -7,8 +7,9 @@
 // Steps, in order, each done once: screening of the data (and holdout) file (data/screen.hpp)
 // and the refusal of what the models cannot take (data/admissible.hpp); the leave-one-run-out diagnosis (diagnose.hpp); when
 // o.holdout is set, every candidate is rescored on the holdout trials and ranked again; the
-// ambiguity search (fit/ambiguity.hpp) on the final ranking; the verdict (verdict.hpp); with
-// o.bootstrap.resamples > 0, the bootstrap of the verdict's candidate (bootstrap.hpp). The
+// ambiguity search (fit/ambiguity.hpp) on the final ranking; the verdict (verdict.hpp); per-run
+// refits; with o.bootstrap.resamples > 0, the bootstrap of the verdict's candidate
+// (bootstrap.hpp); when something is left unexplained, the discrepancy (fit/discrepancy.hpp). The
 // result is built at the end and never changed: the reports (report/) only read it.
 #pragma once
 
@@ -40,6 +41,9 @@ struct diagnosis_result {
     const screening screened;                     ///< samples excluded (or, with keep_outliers, only found) in data and holdout
     const std::vector<run_refit> refits;          ///< the verdict's candidate (else the best) refitted per run
     const std::optional<bootstrap_result> bootstrap; ///< the same candidate bootstrapped (options.bootstrap.resamples > 0)
+    /// What the verdict's model (the nominal one when unexplained) misses, as a smooth force;
+    /// set when the verdict is unexplained or leaves residual spans (discrepancy_step).
+    const std::optional<discrepancy_result> discrepancy;
 
     [[nodiscard]] const diagnosis_verdict& verdict() const { return findings.verdict; }
     /// "holdout file" or "leave-one-run-out" (the report's `heldout_method`).
@@ -62,6 +66,18 @@ inline holdout_summary holdout_step(diagnosis& d, const nominal_model& m, const 
     for (auto& r : d.rejected_pairs) score(r.result);
     std::stable_sort(d.candidates.begin(), d.candidates.end(), better);
     return s;
+}
+
+/// The discrepancy (fit/discrepancy.hpp) of the nominal model when the verdict is unexplained,
+/// of the verdict's candidate when it is explained but leaves residual spans; else nothing.
+inline std::optional<discrepancy_result> discrepancy_step(const diagnosis& d, const nominal_model& m,
+                                                          const trial_data& data, const discrepancy_settings& s) {
+    const auto& v = d.verdict;
+    if (!s.enabled) return std::nullopt;
+    if (v.status == verdict_status::unexplained) return fit_discrepancy(m, data, nullptr, s);
+    if (v.status == verdict_status::explained && v.residual_spans > 0 && v.candidate < d.candidates.size())
+        return fit_discrepancy(m, data, &d.candidates[v.candidate], s);
+    return std::nullopt;
 }
 
 } // namespace detail
@@ -92,8 +108,9 @@ inline holdout_summary holdout_step(diagnosis& d, const nominal_model& m, const 
             units = heldout_units_of(m, used, d, c, holdout ? &*holdout : nullptr, hs ? &*hs : nullptr, o.bootstrap.block);
         boot = bootstrap_candidate(m, used, c, d.band, o.bootstrap, o.jobs, units);
     }
-    return {std::move(d),   std::move(hs),    std::move(amb), static_cast<const diagnose_options&>(o),
-            std::move(used), std::move(found), std::move(refits), std::move(boot)};
+    auto disc = detail::discrepancy_step(d, m, used, o.discrepancy);
+    return {std::move(d),    std::move(hs),    std::move(amb),    static_cast<const diagnose_options&>(o),
+            std::move(used), std::move(found), std::move(refits), std::move(boot), std::move(disc)};
 }
 
 } // namespace sectan::diagnosis

@@ -4,6 +4,7 @@
 
 #include <sectan/diagnosis/pipeline/run.hpp>
 #include <sectan/diagnosis/report/bootstrap.hpp>
+#include <sectan/diagnosis/report/discrepancy.hpp>
 #include <sectan/diagnosis/report/output.hpp>
 #include <sectan/error.hpp>
 
@@ -163,6 +164,7 @@ inline nlohmann::json candidate_json(const candidate_result& c) {
     report["heldout_method"] = r.heldout_method();
     if (r.holdout) report["holdout"] = to_json(*r.holdout);
     report["bootstrap"] = r.bootstrap ? bootstrap_json(*r.bootstrap) : nlohmann::json(nullptr);
+    report["discrepancy"] = discrepancy_json(r);
     return report;
 }
 

@@ -3,6 +3,7 @@
 
 #include <sectan/diagnosis/pipeline/run.hpp>
 #include <sectan/diagnosis/report/bootstrap.hpp>
+#include <sectan/diagnosis/report/discrepancy.hpp>
 
 #include <cstdio>
 #include <ostream>
@@ -97,6 +98,7 @@ inline void print_summary(const diagnosis_result& r, std::ostream& out) {
     }
     if (r.holdout) out << "held-out metrics from " << r.holdout->runs.size() << " run(s) of " << r.holdout->source << '\n';
     if (r.bootstrap) print_bootstrap(*r.bootstrap, out);
+    print_discrepancy_summary(r, out);
 }
 
 } // namespace sectan::diagnosis
