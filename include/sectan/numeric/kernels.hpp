@@ -10,6 +10,7 @@
 #include <cmath>
 #include <complex>
 #include <cstddef>
+#include <type_traits>
 
 namespace sectan::numeric {
 
@@ -22,8 +23,51 @@ template <class T>
     return z == T(0) ? tau : -expm1(z) / a;
 }
 
-/// exp(-a tau) and I0(a, tau) together: one exponential; (1 - e)/a loses nothing to cancellation
-/// once |a tau| > 0.5, below that expm1 keeps I0 accurate.
+/// The fused kernels (decay_and_integral, monomial_convolutions) evaluate a fixed polynomial
+/// tuned to the 53-bit (and 24-bit) significand; other scalars (long double, autodiff jets) keep
+/// exp/expm1 and the adaptive series.
+template <class T>
+inline constexpr bool fused_kernels = std::is_same_v<T, double> || std::is_same_v<T, float>;
+/// Up to |a tau| <= phi_reach, exp and I0 come from one polynomial (phi_terms coefficients:
+/// the truncation is below 1e-19 relative there, docs/method.md "Rounding pads").
+inline constexpr double phi_reach = 1.5;
+inline constexpr std::size_t phi_terms = 24;
+
+/// Coefficients 1/(k + j)!, k < phi_terms, of phi_j(x) = sum_k x^k / (k + j)! (j <= 4), each
+/// rounded once from long double.
+template <class T>
+[[nodiscard]] inline const std::array<T, phi_terms>& phi_coefficients(int j) noexcept {
+    static const auto table = [] {
+        std::array<long double, phi_terms + 5> fact{};
+        fact[0] = 1.0L;
+        for (std::size_t m = 1; m < fact.size(); ++m) fact[m] = fact[m - 1] * static_cast<long double>(m);
+        std::array<std::array<T, phi_terms>, 5> c{};
+        for (std::size_t jj = 0; jj < 5; ++jj)
+            for (std::size_t k = 0; k < phi_terms; ++k) c[jj][k] = static_cast<T>(1.0L / fact[k + jj]);
+        return c;
+    }();
+    return table[static_cast<std::size_t>(j)];
+}
+/// sum_k c_k x^k for phi_terms coefficients, Estrin's scheme: a tree of depth 5 instead of a
+/// chain of 23 dependent multiply-adds (the crossing search's Newton steps wait on each value).
+template <class T>
+[[nodiscard]] inline T estrin(const std::array<T, phi_terms>& c, T x) noexcept {
+    static_assert(phi_terms == 24);
+    std::array<T, 12> p{};
+    for (std::size_t i = 0; i < 12; ++i) p[i] = multiply_add(c[2 * i + 1], x, c[2 * i]);
+    const T x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
+    std::array<T, 6> q{};
+    for (std::size_t i = 0; i < 6; ++i) q[i] = multiply_add(p[2 * i + 1], x2, p[2 * i]);
+    std::array<T, 3> r{};
+    for (std::size_t i = 0; i < 3; ++i) r[i] = multiply_add(q[2 * i + 1], x4, q[2 * i]);
+    return multiply_add(multiply_add(r[2], x8, r[1]), x8, r[0]);
+}
+
+/// exp(-a tau) and I0(a, tau) together. Fused (double, float; |a tau| <= phi_reach): one
+/// polynomial P = phi_1(s) = (e^s - 1)/s at s = |a tau| > 0, all terms positive (no
+/// cancellation), E = 1 + s P = e^s; decay (a tau > 0): e = 1/E, I0 = tau P / E; growth: e = E,
+/// I0 = tau P. Beyond: one exponential, and (1 - e)/a loses nothing to cancellation there. Other
+/// scalars: exp, or expm1 for |a tau| <= 0.5.
 template <class T>
 struct decay_pair {
     T e, i0;
@@ -34,6 +78,18 @@ template <class T>
     using std::expm1;
     const T z = -a * tau;
     if (z == T(0)) return {T(1), tau};
+    if constexpr (fused_kernels<T>) {
+        const T s = z < T(0) ? -z : z;
+        if (s <= T(phi_reach)) {
+            const T p = estrin(phi_coefficients<T>(1), s);
+            const T big = multiply_add(s, p, T(1));
+            if (z > T(0)) return {big, tau * p};
+            const T r = T(1) / big;
+            return {r, (tau * p) * r};
+        }
+        const T e = exp(z);
+        return {e, (T(1) - e) / a};
+    }
     if (z < T(-0.5) || z > T(0.5)) {
         const T e = exp(z);
         return {e, (T(1) - e) / a};
@@ -104,6 +160,26 @@ inline void monomial_convolutions(T a, T tau, int degree, Sink&& sink) {
             sink(n, in);
         }
         return;
+    }
+    if constexpr (fused_kernels<T>) {
+        // Fused: I_n = tau^(n+1) n! phi_(n+1)(-z), one polynomial for phi_(N+1), then
+        // phi_n = 1/n! + x phi_(n+1) downward (stable: |x| / (n + 1) <= 1 damps each step).
+        if (degree <= 3 && !(z < -upward_from)) {
+            const T x = -z;
+            std::array<T, 5> phi{};
+            const auto d = static_cast<std::size_t>(degree);
+            phi[d + 1] = estrin(phi_coefficients<T>(degree + 1), x);
+            for (std::size_t n = d; n >= 1; --n) phi[n] = multiply_add(x, phi[n + 1], reciprocal_factorial<T>(static_cast<int>(n)));
+            T tau_n1 = tau, n_fact = T(1);
+            for (std::size_t n = 0; n <= d; ++n) {
+                if (n > 0) {
+                    tau_n1 *= tau;
+                    n_fact *= T(n);
+                }
+                sink(static_cast<int>(n), tau_n1 * (n_fact * phi[n + 1]));
+            }
+            return;
+        }
     }
     // One series for the highest order, then the downward recurrence
     // I_{n-1} = (tau^n - a I_n) / n, stable here (each step damps errors by a*tau/n < 1).
