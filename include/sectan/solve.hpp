@@ -21,13 +21,16 @@ namespace sectan {
 namespace detail {
 
 /// One solve on the engine of the given refinement (adaptive mode: cells for 0.9 width_tol / 4^k).
+/// `expect`: segments per bound to reserve room for, so the trackers never reallocate mid-run.
 template <class T, class R, class FM>
-solution<T, FM> solve_once(const R& r, const FM& f, T t0, T y0, T t_end, const options& o, int refinement) {
+solution<T, FM> solve_once(const R& r, const FM& f, T t0, T y0, T t_end, const options& o, int refinement, std::size_t expect = 64) {
     engine<T, R> eng = make_engine<T>(r, o, t_end - t0, refinement, riccati_order<T, R, FM>(o));
     const T f0 = T(f(t0));
     check_forcing_value(f0, t0);
     const int k0 = eng.start(y0, f0 - T(r.value(y0)));
     solution_builder<T, FM> sol(f, t0, t_end);
+    for (bound b : {bound::lower, bound::upper}) sol.segments(b).reserve(expect);
+    sol.events().reserve(expect);
     std::size_t lower_events = 0;
     for (bound b : {bound::lower, bound::upper}) {
         auto tr = eng.bound_at(b, t0, y0, k0);
@@ -51,9 +54,12 @@ template <class T, class R, class FM, class GiveUp>
 auto refine(const R& r, const FM& f, T t0, T y0, T t_end, const options& o, GiveUp&& give_up) {
     if (!o.edges.empty()) return solve_once(r, f, t0, y0, t_end, o, 0);
     const T tol = T(o.width_tol.value_or(1e-6));
+    std::size_t expect = 64;
     for (int k = 0;; ++k) {
-        auto sol = solve_once(r, f, t0, y0, t_end, o, k);
+        auto sol = solve_once(r, f, t0, y0, t_end, o, k, expect);
         if (sol.max_width() <= tol || give_up(sol)) return sol;
+        // A refinement quarters the strip target, so cells halve: about twice the segments.
+        expect = 2 * std::max(sol.segments(bound::lower).size(), sol.segments(bound::upper).size()) + 16;
         if (k >= o.max_refinements)
             throw solver_error(message("width_tol = ", tol, " not reached after ", k, " refinements (certified width ", sol.max_width(),
                                        "): the forcing's band or a non-contracting resistance keeps the bracket wider"));

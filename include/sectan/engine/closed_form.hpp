@@ -18,16 +18,19 @@ namespace sectan::detail {
 /// y(t) for y' = f(t) + shift - a*y, y(tk) = yk, in local time. Written with multiply_add, so a
 /// compiler that contracts a * b + c cannot evaluate it differently in different places (a
 /// solution's scalar and array evaluations must agree bit for bit).
+/// `d`: decay_and_integral(a, t - tk), when the caller has it already (the rounding allowance
+/// needs the same pair).
+template <class T, class F>
+[[nodiscard]] inline T closed_form(const F& f, T tk, T yk, T a, T shift, T t, const decay_pair<T>& d) {
+    const T tau = t - tk;
+    if constexpr (PiecewiseConstantForcing<F, T>)
+        return multiply_add(yk, d.e, (T(f.piece_value(tk)) + shift) * d.i0);
+    else
+        return multiply_add(shift, d.i0, multiply_add(yk, d.e, T(f.response(a, tk, tau))));
+}
 template <class T, class F>
 [[nodiscard]] inline T closed_form(const F& f, T tk, T yk, T a, T shift, T t) {
-    const T tau = t - tk;
-    if constexpr (PiecewiseConstantForcing<F, T>) {
-        const auto [e, i0] = decay_and_integral(a, tau);
-        return multiply_add(yk, e, (T(f.piece_value(tk)) + shift) * i0);
-    } else {
-        const auto [e, i0] = decay_and_integral(a, tau);
-        return multiply_add(shift, i0, multiply_add(yk, e, T(f.response(a, tk, tau))));
-    }
+    return closed_form(f, tk, yk, a, shift, t, decay_and_integral(a, t - tk));
 }
 
 /// The Riccati flow y' = g - q1 y - q2 y^2 of a bound in a Riccati cell under constant forcing

@@ -163,8 +163,10 @@ private:
             rounding = constant_step_rounding(c, y_s, e, i0, abs(shift), abs(force) * i0);
             y_end = h.found ? h.y + sgn() * rounding : constant_step_end(y_s, e, force, i0, constant_step_term(shift, i0, sgn(), rounding));
         } else {
-            rounding = rounding_of(f, a, shift, t_s, y_s, t_e);
-            y_end = (h.found ? h.y : search.value(t_w)) + sgn() * rounding;
+            // One decay pair for the allowance and (no crossing) the end value.
+            const auto d = decay_and_integral(a, t_e - t_s);
+            rounding = rounding_of(f, shift, t_s, y_s, t_e, d);
+            y_end = (h.found ? h.y : closed_form(f, t_s, y_s, a, shift, t_w, d)) + sgn() * rounding;
         }
         if (!is_finite(y_end) || detail::abs_of(y_end) > T(1e250))
             throw blow_up_error(message("the ", side_ == bound::lower ? "lower" : "upper", " bound reached y = ", y_end, " at t = ", t_e,
@@ -278,11 +280,10 @@ private:
 
     /// Outward allowance for the rounding of the closed form on [t_s, t_e].
     template <class F>
-    [[nodiscard]] T rounding_of(const F& f, T a, T shift, T t_s, T y_s, T t_e) const {
+    [[nodiscard]] T rounding_of(const F& f, T shift, T t_s, T y_s, T t_e, const decay_pair<T>& d) const {
         using std::abs;
         const range<T> g = f.range_on(t_s, t_e);
-        const auto [e, i0] = decay_and_integral(a, t_e - t_s);
-        return rounding::closed_form_allowance(y_s, e, std::max(abs(g.lo + shift), abs(g.hi + shift)), shift, i0);
+        return rounding::closed_form_allowance(y_s, d.e, std::max(abs(g.lo + shift), abs(g.hi + shift)), shift, d.i0);
     }
 
     /// After a crossing into cell k_new in direction dir: move on, or hold on the edge when the
