@@ -4,7 +4,7 @@
 //   valgrind --tool=callgrind build/bench/bench/sectan_profile_solve example1 1e-4 20
 //   valgrind --tool=callgrind build/bench/bench/sectan_profile_solve ship 1e-4 30
 //   (also example1_lambda: the forcing as a plain lambda; tanker22: the l = 2.2 hour with its 3600
-//   outputs; mixed / mixed_fleet: 1,000 steppers of different hulls / a mixed_fleet, SOLVES steps)
+//   outputs; tanker22_evenly: the same outputs from solution::evaluate_evenly; mixed / mixed_fleet: 1,000 steppers of different hulls / a mixed_fleet, SOLVES steps)
 //
 // example1: y' + y^2 = t^2 + 1, y(0) = 4 on [0, 4], then lower/upper at 40 times; ship: the
 // six-order engine run of bench/workloads.hpp, solve only (no outputs).
@@ -24,7 +24,7 @@
 
 int main(int argc, char** argv) {
     if (argc != 4) {
-        std::fprintf(stderr, "usage: %s example1|example1_lambda|ship|tanker22 WIDTH_TOL SOLVES\n", argv[0]);
+        std::fprintf(stderr, "usage: %s example1|example1_lambda|ship|tanker22|tanker22_evenly WIDTH_TOL SOLVES\n", argv[0]);
         return 2;
     }
     const std::string which = argv[1];
@@ -80,8 +80,14 @@ int main(int argc, char** argv) {
             run(ship.resistance(), ship.forcing(), 0.0, ship.y0(), ship.t_end(), Eigen::ArrayXd());
         } else if (which == "tanker22") {
             run(tanker.resistance(), tanker.forcing(), 0.0, tanker.y0(), tanker.t_end(), tanker_ts);
+        } else if (which == "tanker22_evenly") { // the same outputs from evaluate_evenly (dt = 1 s from t = 1 s)
+            const auto s = sectan::solve(tanker.resistance(), tanker.forcing(), 0.0, tanker.y0(), tanker.t_end(), o);
+            Eigen::ArrayXd lo, hi;
+            s.evaluate_evenly(1.0, 1.0, tanker_ts.size(), lo, hi);
+            sink += lo.sum() + hi.sum() + s.max_width();
+            segments = s.segments(sectan::bound::lower).size() + s.segments(sectan::bound::upper).size();
         } else {
-            std::fprintf(stderr, "unknown workload '%s' (example1, example1_lambda, ship, tanker22, mixed or mixed_fleet)\n", which.c_str());
+            std::fprintf(stderr, "unknown workload '%s' (example1, example1_lambda, ship, tanker22, tanker22_evenly, mixed or mixed_fleet)\n", which.c_str());
             return 2;
         }
     }

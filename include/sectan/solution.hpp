@@ -90,6 +90,29 @@ public:
         return upper(ts) - lower(ts);
     }
 
+    /// Both bounds at the n evenly spaced times t_first + i dt, i = 0 .. n-1 (each computed as
+    /// multiply_add(i, dt, t_first)), into lower_out and upper_out (resized to n). Checks dt and
+    /// both ends first, so on bad input (a clear sectan::invalid_argument) the outputs are left
+    /// as they were. Under piecewise-constant forcing the times inside one linear segment after
+    /// its first are stepped by the recurrence y <- y E + G, one multiply-add a value, widened
+    /// once per run by the rounding it can carry and by 2 end_slack() of time (so each value
+    /// brackets the solution at the computed time and at the exact t_first + i dt;
+    /// docs/method.md, "Evenly spaced outputs"). Other segments and forcings: lower(t), upper(t).
+    void evaluate_evenly(T t_first, T dt, Eigen::Index n, Eigen::Array<T, Eigen::Dynamic, 1>& lower_out,
+                         Eigen::Array<T, Eigen::Dynamic, 1>& upper_out) const {
+        if (n < 0) throw invalid_argument(detail::message("evaluate_evenly: n = ", n, " must be >= 0"));
+        if (n > 1 && !(detail::is_finite(dt) && dt > T(0)))
+            throw invalid_argument(detail::message("evaluate_evenly: dt = ", dt, " must be finite and > 0"));
+        if (n > 0) {
+            (void)checked_time(t_first);
+            (void)checked_time(evenly_time(t_first, dt, n - 1));
+        }
+        lower_out.resize(n);
+        upper_out.resize(n);
+        eval_evenly(bound::lower, t_first, dt, n, lower_out);
+        eval_evenly(bound::upper, t_first, dt, n, upper_out);
+    }
+
     [[nodiscard]] T t0() const noexcept { return t0_; }
     [[nodiscard]] T t_end() const noexcept { return t_end_; }
     /// The segments of one bound, in time order.
@@ -202,6 +225,69 @@ private:
             i = j;
         }
         return out;
+    }
+
+    [[nodiscard]] static T evenly_time(T t_first, T dt, Eigen::Index i) noexcept { return numeric::multiply_add(T(i), dt, t_first); }
+
+    /// evaluate_evenly for one bound (times already checked).
+    void eval_evenly(bound b, T t_first, T dt, Eigen::Index n, Eigen::Array<T, Eigen::Dynamic, 1>& out) const {
+        const auto& segs = segments(b);
+        std::size_t k = 0;
+        for (Eigen::Index i = 0; i < n;) {
+            const T t_raw = evenly_time(t_first, dt, i);
+            const T t = checked_time(t_raw);
+            if (!(t == t_raw)) { // taken as an end: evaluated there, alone
+                out(i++) = detail::segment_value(find(segs, t), forcing_, b, t);
+                continue;
+            }
+            while (k + 1 < segs.size() && t >= segs[k + 1].t_start) ++k; // times increase: walk forward
+            const segment<T>& s = segs[k];
+            // The run of times inside segment k, short of its end (t_end returns y_end exactly).
+            const T t_next = k + 1 < segs.size() ? segs[k + 1].t_start : t_end_;
+            Eigen::Index j = i + 1;
+            while (j < n && evenly_time(t_first, dt, j) < t_next && evenly_time(t_first, dt, j) < s.t_end) ++j;
+            if (!eval_recurrence(s, b, t, dt, i, j, out))
+                for (Eigen::Index m = i; m < j; ++m) out(m) = detail::segment_value(s, forcing_, b, evenly_time(t_first, dt, m));
+            i = j;
+        }
+    }
+    /// The output recurrence on ts = t, t + dt, ... (out(i..j-1)) of a linear segment under
+    /// piecewise-constant forcing with slope >= 0; false: not applicable, nothing written.
+    /// The first value is segment_value(s, t); the others step y <- y E + G from its unpadded
+    /// closed form and get the [output-run] allowance for the steps plus the time term.
+    [[nodiscard]] bool eval_recurrence(const segment<T>& s, bound b, T t, T dt, Eigen::Index i, Eigen::Index j,
+                                       Eigen::Array<T, Eigen::Dynamic, 1>& out) const {
+        if constexpr (PiecewiseConstantForcing<F, T> && std::is_floating_point_v<T>) {
+            using std::abs;
+            if (!(s.kind == motion::moving && s.quad == T(0) && s.slope >= T(0) && j - i >= 3)) return false;
+            const T sg = b == bound::lower ? T(-1) : T(1);
+            const T a = s.slope;
+            const T force = T(forcing_.piece_value(s.t_start)), band = T(forcing_.band(s.t_start));
+            const T shift = sg * band - s.intercept;
+            const T g = force + shift;
+            T y = detail::closed_form(forcing_, s.t_start, s.y_start, a, shift, t); // = segment_value - sg rounding
+            out(i) = y + sg * s.rounding;
+            const auto step = numeric::decay_and_integral(a, dt);
+            const T g_step = g * step.i0;
+            T y_max = abs(y);
+            for (Eigen::Index m = i + 1; m < j; ++m) {
+                y = numeric::multiply_add(y, step.e, g_step);
+                out(m) = y;
+                y_max = std::max(y_max, abs(y));
+            }
+            const T steps = T(j - i - 1);
+            // g's own rounding: u of its terms, not of g (they may cancel).
+            const T run = numeric::rounding::output_run_allowance(steps, y_max, (abs(force) + abs(band) + abs(s.intercept)) * step.i0);
+            // The values belong to the exact times t + m dt; a reported time is within 2
+            // end_slack() of one, where the bound moves at |y'| = |g - a y| at most this fast.
+            const T speed = abs(g) + a * (y_max + run + s.rounding);
+            const T pad = s.rounding + run + T(2) * end_slack() * speed * (T(1) + numeric::rounding::closed_form<T>);
+            for (Eigen::Index m = i + 1; m < j; ++m) out(m) += sg * pad;
+            return true;
+        } else {
+            (void)s, (void)b, (void)t, (void)dt, (void)i, (void)j, (void)out;
+            return false;
+        }
     }
 
     /// Values of one segment at ts(i..j-1). Engine orders (piecewise-constant forcing) take one

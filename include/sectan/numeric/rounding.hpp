@@ -110,6 +110,16 @@ template <class T>
     return closed_form<T> * (abs(y_s) * std::max(T(1), e) + (g_max + abs(shift)) * i0) + std::numeric_limits<T>::min();
 }
 
+/// [output-run] Sorted outputs of one segment under constant forcing stepped by the recurrence
+/// y_(m+1) = y_m E + G (E = exp(-a dt), G = g I0(dt), a >= 0): each step rounds by a few u of
+/// max |y| + |G| and, E <= 1, never amplifies the error carried in, so `steps` steps stay within
+/// this of the closed form through the first value (docs/method.md, "Evenly spaced outputs").
+template <class T>
+[[nodiscard]] inline T output_run_allowance(T steps, T y_max, T g_step) noexcept {
+    using std::abs;
+    return closed_form<T> * steps * (y_max + abs(g_step)) + std::numeric_limits<T>::min();
+}
+
 /// [constant-step] The constant-forcing step y_e = y_s e + (F i0 + (shift i0 +- allowance)) of a
 /// bound that starts and ends in an interval [y_min, y_max] (width w, within [-m, m]), whatever F
 /// is: the allowance depends on the interval and the step only, so a stepper folds it into the
