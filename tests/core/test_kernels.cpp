@@ -1,8 +1,8 @@
-// The fused exponential-integrator kernels (numeric/kernels.hpp) against long-double references
-// across their switch points (|a tau| = 1.5 for decay_and_integral and the monomials of degree
-// <= 2, 2 for degree 3), in units of the relative error u = epsilon<double>. The [closed-form] pad
-// (docs/method.md, "Rounding pads") counts e within 4 u and each I_n within 8 u of its size; the
-// measured maxima are printed and must stay below those counts.
+// The exponential-integrator kernels (numeric/kernels.hpp) against long-double references across
+// their switch points (|a tau| = 0.5 and 1.5 for decay_and_integral; for the fused monomials 1.5
+// (degree <= 2) and 2 (degree 3)), in units of the relative error u = epsilon<double>. The
+// [closed-form] pad (docs/method.md, "Rounding pads") counts e and I0 within a few u and each I_n
+// within 8 u of its size; the measured maxima are printed and must stay below those counts.
 #include "sectan_catch.hpp"
 
 #include <sectan/numeric/kernels.hpp>
@@ -39,7 +39,7 @@ ld monomial_reference(ld a, ld tau, int n) {
 
 double rel(double got, ld ref) { return static_cast<double>(std::fabs(static_cast<ld>(got) - ref) / (std::fabs(ref) * u)); }
 
-/// (a, tau) pairs with a tau spread over [-4, 4], dense near the switch points +-1.5 and +-2, a
+/// (a, tau) pairs with a tau spread over [-4, 4], dense near the switch points +-0.5, +-1.5, +-2, a
 /// over six decades.
 std::vector<std::pair<double, double>> samples() {
     std::mt19937_64 rng(15);
@@ -48,7 +48,7 @@ std::vector<std::pair<double, double>> samples() {
     for (int i = 0; i < 200000; ++i) {
         const double a = std::pow(10.0, decade(rng)) * (i % 7 == 0 ? -1.0 : 1.0);
         double z = wide(rng);
-        if (i % 3 == 1) z = (i % 2 ? 1.5 : 2.0) * (i % 4 < 2 ? 1.0 : -1.0) + near(rng);
+        if (i % 3 == 1) z = (i % 5 == 0 ? 0.5 : (i % 2 ? 1.5 : 2.0)) * (i % 4 < 2 ? 1.0 : -1.0) + near(rng);
         if (i % 11 == 0) z = std::nextafter(1.5, i % 2 ? 2.0 : 0.0);
         out.emplace_back(a, z / a);
     }
@@ -57,7 +57,7 @@ std::vector<std::pair<double, double>> samples() {
 
 } // namespace
 
-TEST_CASE("fused decay and integral: within 4 u of long double across |a tau| = 1.5", "[kernels]") {
+TEST_CASE("decay and integral: within 4 u of long double across |a tau| = 0.5", "[kernels]") {
     double worst_e = 0, worst_i0 = 0;
     for (const auto& [a, tau] : samples()) {
         const auto [e, i0] = sectan::numeric::decay_and_integral(a, tau);
@@ -88,15 +88,16 @@ TEST_CASE("fused monomial convolutions: within 8 u of long double across the swi
     }
 }
 
-TEST_CASE("float keeps the fused kernel accurate to its own epsilon", "[kernels]") {
+TEST_CASE("float keeps the fused monomials accurate to its own epsilon", "[kernels]") {
     const float uf = std::numeric_limits<float>::epsilon();
     double worst = 0;
-    for (float z = -3.0f; z <= 3.0f; z += 1e-3f) {
-        const auto [e, i0] = sectan::numeric::decay_and_integral(1.0f, z);
-        const ld ref_e = std::exp(-static_cast<ld>(z)), ref_i0 = -std::expm1(-static_cast<ld>(z));
-        worst = std::max({worst, static_cast<double>(std::fabs(e - ref_e) / (ref_e * uf)),
-                          z == 0.0f ? 0.0 : static_cast<double>(std::fabs(i0 - ref_i0) / (std::fabs(ref_i0) * uf))});
+    for (float z = -2.0f; z <= 2.0f; z += 1e-3f) {
+        if (z == 0.0f) continue;
+        sectan::numeric::monomial_convolutions(1.0f, z, 3, [&](int n, float in) {
+            const ld ref = monomial_reference(1.0L, static_cast<ld>(z), n);
+            worst = std::max(worst, static_cast<double>(std::fabs(static_cast<ld>(in) - ref) / (std::fabs(ref) * uf)));
+        });
     }
-    std::printf("float decay_and_integral: max error %.2f u\n", worst);
-    CHECK(worst <= 4.0);
+    std::printf("float monomial_convolutions degree 3: max error %.2f u\n", worst);
+    CHECK(worst <= 8.0);
 }

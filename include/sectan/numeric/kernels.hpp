@@ -23,14 +23,12 @@ template <class T>
     return z == T(0) ? tau : -expm1(z) / a;
 }
 
-/// The fused kernels (decay_and_integral, monomial_convolutions) evaluate a fixed polynomial
-/// tuned to the 53-bit (and 24-bit) significand; other scalars (long double, autodiff jets) keep
-/// exp/expm1 and the adaptive series.
+/// The fused monomial convolutions evaluate a fixed polynomial tuned to the 53-bit (and 24-bit)
+/// significand; other scalars (long double, autodiff jets) keep the adaptive series.
 template <class T>
 inline constexpr bool fused_kernels = std::is_same_v<T, double> || std::is_same_v<T, float>;
-/// Up to |a tau| <= phi_reach, exp and I0 come from one polynomial (phi_terms coefficients:
-/// the truncation is below 1e-19 relative there, docs/method.md "Rounding pads").
-inline constexpr double phi_reach = 1.5;
+/// phi_terms coefficients: the truncation is below 1e-19 relative for |x| <= 2 and j >= 1
+/// (docs/method.md "Rounding pads").
 inline constexpr std::size_t phi_terms = 24;
 
 /// Coefficients 1/(k + j)!, k < phi_terms, of phi_j(x) = sum_k x^k / (k + j)! (j <= 4), each
@@ -53,21 +51,21 @@ template <class T>
 template <class T>
 [[nodiscard]] inline T estrin(const std::array<T, phi_terms>& c, T x) noexcept {
     static_assert(phi_terms == 24);
-    std::array<T, 12> p{};
-    for (std::size_t i = 0; i < 12; ++i) p[i] = multiply_add(c[2 * i + 1], x, c[2 * i]);
+    // Unrolled into scalars: a loop over small arrays is kept in memory at -O2.
     const T x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
-    std::array<T, 6> q{};
-    for (std::size_t i = 0; i < 6; ++i) q[i] = multiply_add(p[2 * i + 1], x2, p[2 * i]);
-    std::array<T, 3> r{};
-    for (std::size_t i = 0; i < 3; ++i) r[i] = multiply_add(q[2 * i + 1], x4, q[2 * i]);
-    return multiply_add(multiply_add(r[2], x8, r[1]), x8, r[0]);
+    const T p0 = multiply_add(c[1], x, c[0]), p1 = multiply_add(c[3], x, c[2]), p2 = multiply_add(c[5], x, c[4]);
+    const T p3 = multiply_add(c[7], x, c[6]), p4 = multiply_add(c[9], x, c[8]), p5 = multiply_add(c[11], x, c[10]);
+    const T p6 = multiply_add(c[13], x, c[12]), p7 = multiply_add(c[15], x, c[14]), p8 = multiply_add(c[17], x, c[16]);
+    const T p9 = multiply_add(c[19], x, c[18]), p10 = multiply_add(c[21], x, c[20]), p11 = multiply_add(c[23], x, c[22]);
+    const T q0 = multiply_add(p1, x2, p0), q1 = multiply_add(p3, x2, p2), q2 = multiply_add(p5, x2, p4);
+    const T q3 = multiply_add(p7, x2, p6), q4 = multiply_add(p9, x2, p8), q5 = multiply_add(p11, x2, p10);
+    const T r0 = multiply_add(q1, x4, q0), r1 = multiply_add(q3, x4, q2), r2 = multiply_add(q5, x4, q4);
+    return multiply_add(multiply_add(r2, x8, r1), x8, r0);
 }
 
-/// exp(-a tau) and I0(a, tau) together. Fused (double, float; |a tau| <= phi_reach): one
-/// polynomial P = phi_1(s) = (e^s - 1)/s at s = |a tau| > 0, all terms positive (no
-/// cancellation), E = 1 + s P = e^s; decay (a tau > 0): e = 1/E, I0 = tau P / E; growth: e = E,
-/// I0 = tau P. Beyond: one exponential, and (1 - e)/a loses nothing to cancellation there. Other
-/// scalars: exp, or expm1 for |a tau| <= 0.5.
+/// exp(-a tau) and I0(a, tau) together: one exponential; (1 - e)/a loses nothing to cancellation
+/// once |a tau| > 0.5, below that expm1 keeps I0 accurate. (A phi_1 polynomial for both, as the
+/// monomials use, measured 84 instructions a call against this path's 74: glibc's exp is cheaper.)
 template <class T>
 struct decay_pair {
     T e, i0;
@@ -78,18 +76,6 @@ template <class T>
     using std::expm1;
     const T z = -a * tau;
     if (z == T(0)) return {T(1), tau};
-    if constexpr (fused_kernels<T>) {
-        const T s = z < T(0) ? -z : z;
-        if (s <= T(phi_reach)) {
-            const T p = estrin(phi_coefficients<T>(1), s);
-            const T big = multiply_add(s, p, T(1));
-            if (z > T(0)) return {big, tau * p};
-            const T r = T(1) / big;
-            return {r, (tau * p) * r};
-        }
-        const T e = exp(z);
-        return {e, (T(1) - e) / a};
-    }
     if (z < T(-0.5) || z > T(0.5)) {
         const T e = exp(z);
         return {e, (T(1) - e) / a};
