@@ -227,7 +227,10 @@ private:
         return out;
     }
 
-    [[nodiscard]] static T evenly_time(T t_first, T dt, Eigen::Index i) noexcept { return numeric::multiply_add(T(i), dt, t_first); }
+    /// t_first + i dt; i = 0 is t_first whatever dt is (n = 1 needs no spacing).
+    [[nodiscard]] static T evenly_time(T t_first, T dt, Eigen::Index i) noexcept {
+        return i == 0 ? t_first : numeric::multiply_add(T(i), dt, t_first);
+    }
 
     /// evaluate_evenly for one bound (times already checked).
     void eval_evenly(bound b, T t_first, T dt, Eigen::Index n, Eigen::Array<T, Eigen::Dynamic, 1>& out) const {

@@ -96,4 +96,7 @@ TEST_CASE("evaluate_evenly is lower/upper for other forcings, and checks its inp
     CHECK((lo == before).all()); // written whole or not at all
     sol.evaluate_evenly(1.0, 0.5, 0, lo, hi);
     CHECK(lo.size() == 0);
+    sol.evaluate_evenly(1.0, std::nan(""), 1, lo, hi); // one time needs no spacing
+    REQUIRE(lo.size() == 1);
+    CHECK(lo(0) == sol.lower(1.0));
 }
