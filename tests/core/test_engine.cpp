@@ -408,3 +408,39 @@ TEST_CASE("solution parts: broken parts get a clear error", "[core]") {
     CHECK_THROWS_WITH(S::from_parts(p), SECTAN_CATCH_CONTAINS("max_width = nan"));
     CHECK_THROWS_WITH(sectan::forcing::sampled<double>({}, 1.0), SECTAN_CATCH_CONTAINS("no panels"));
 }
+
+TEST_CASE("adaptive cells: the same whatever order they are built in, and sized to the strip target", "[core]") {
+    // Cells grown from the seat's both sides in opposite orders are the same cells; each one's
+    // strip is within the target (0.9 width_tol) and, away from the domain's end, uses >= 0.9 of
+    // it (grow_from solves strip(h) = 0.95 target), so no cell is narrower than it needs to be.
+    for (const double l : {2.0, 2.2, 3.0}) {
+        sectan::options o;
+        o.width_tol = 1e-4;
+        const sectan::power_law r{0.4, l};
+        auto a = sectan::detail::make_engine<double>(r, o, 100.0, 0, false);
+        auto b = sectan::detail::make_engine<double>(r, o, 100.0, 0, false);
+        (void)a.start(3.0, 1.0);
+        (void)b.start(3.0, 1.0);
+        (void)a.locate(9.0);
+        (void)a.locate(0.0);
+        (void)b.locate(0.0);
+        (void)b.locate(9.0);
+        REQUIRE(a.cells().size() == b.cells().size());
+        const double target = 0.9 * 1e-4;
+        double least = 1.0;
+        for (std::size_t i = 0; i < a.cells().size(); ++i) {
+            const auto &x = a.cells().cells()[i], &y = b.cells().cells()[i];
+            INFO("l = " << l << ", cell [" << x.lo << ", " << x.hi << "]");
+            CHECK(x.lo == y.lo);
+            CHECK(x.hi == y.hi);
+            CHECK(x.above == y.above);
+            CHECK(x.below == y.below);
+            const double used = x.strip(100.0) / target;
+            CHECK(used <= 1.0);
+            // The seat's cell (width_at: halving/doubling) and the one at the domain's end are not grow_from's.
+            if (x.lo > 0.0 && !(x.lo <= 3.0 && x.hi >= 3.0)) least = std::min(least, used);
+        }
+        INFO("l = " << l);
+        CHECK(least >= 0.9);
+    }
+}

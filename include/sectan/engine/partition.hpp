@@ -260,12 +260,19 @@ private:
         // Riccati cells where R''' is 0 or tiny are exact up to rounding, which grows with the
         // cell: no wider than twice the distance from 0, so the bracket stays at rounding level.
         const T h_cap = riccati ? T(2) * std::max(abs_of(from), scale_) : infinity<T>;
-        for (int j = 0; j < 60 && s < T(0.7) * target_ && far(h) != limit; ++j) {
-            const T f = s > T(0) ? std::min(T(4), T(0.95) * root(target_ / s)) : T(4);
-            const T h2 = h * f;
-            if (h2 > h_cap) break;
-            const T s2 = strip(h2);
-            if (!(s2 <= target_)) break;
+        // Grow until the strip uses 0.9 of the target: solve strip(h) = 0.95 target by the
+        // power-law update (the strip ~ h^2 or h^3 locally); a step that overshoots is retried
+        // once at half the update in log h, else the last width that fits is kept.
+        for (int j = 0; j < 60 && s < T(0.9) * target_ && far(h) != limit; ++j) {
+            const T f = s > T(0) ? std::min(T(4), root(T(0.95) * target_ / s)) : T(4);
+            T h2 = std::min(h * f, h_cap);
+            if (!(h2 > h)) break;
+            T s2 = strip(h2);
+            if (!(s2 <= target_)) {
+                h2 = h * sqrt(h2 / h);
+                s2 = strip(h2);
+                if (!(s2 <= target_)) break;
+            }
             h = h2;
             s = s2;
         }
