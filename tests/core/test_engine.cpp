@@ -3,6 +3,7 @@
 // (segments, switches, intervals) is consistent.
 #include "example1.hpp"
 #include "sectan_catch.hpp"
+#include "two_orders.hpp"
 
 #include <sectan/sectan.hpp>
 
@@ -417,14 +418,7 @@ TEST_CASE("adaptive cells: the same whatever order they are built in, and sized 
         sectan::options o;
         o.width_tol = 1e-4;
         const sectan::power_law r{0.4, l};
-        auto a = sectan::detail::make_engine<double>(r, o, 100.0, 0, false);
-        auto b = sectan::detail::make_engine<double>(r, o, 100.0, 0, false);
-        (void)a.start(3.0, 1.0);
-        (void)b.start(3.0, 1.0);
-        (void)a.locate(9.0);
-        (void)a.locate(0.0);
-        (void)b.locate(0.0);
-        (void)b.locate(9.0);
+        auto [a, b] = engines_grown_both_ways(r, o, false);
         REQUIRE(a.cells().size() == b.cells().size());
         const double target = 0.9 * 1e-4;
         double least = 1.0;

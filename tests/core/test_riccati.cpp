@@ -4,6 +4,7 @@
 // quadratics, y^2 exactness, the fallbacks, and the measured segment exponent (a printout and
 // a bound on it, not a timing).
 #include "sectan_catch.hpp"
+#include "two_orders.hpp"
 
 #include <sectan/engine/engine.hpp>
 #include <sectan/sectan.hpp>
@@ -161,14 +162,7 @@ TEST_CASE("Riccati partition: the same cells whatever order they are built in", 
     o.width_tol = 1e-6;
     o.order = sectan::bracket_order::riccati;
     const sectan::power_law r{0.4, 2.2};
-    auto a = sectan::detail::make_engine<double>(r, o, 100.0, 0, true);
-    auto b = sectan::detail::make_engine<double>(r, o, 100.0, 0, true);
-    (void)a.start(3.0, 1.0);
-    (void)b.start(3.0, 1.0);
-    (void)a.locate(9.0);
-    (void)a.locate(0.0);
-    (void)b.locate(0.0);
-    (void)b.locate(9.0);
+    auto [a, b] = engines_grown_both_ways(r, o, true);
     REQUIRE(a.cells().size() == b.cells().size());
     int quadratic = 0, linear = 0;
     for (std::size_t i = 0; i < a.cells().size(); ++i) {
