@@ -112,8 +112,9 @@ template <class T>
 
 /// [output-run] Sorted outputs of one segment under constant forcing stepped by the recurrence
 /// y_(m+1) = y_m E + G (E = exp(-a dt), G = g I0(dt), a >= 0): each step rounds by a few u of
-/// max |y| + |G| and, E <= 1, never amplifies the error carried in, so `steps` steps stay within
-/// this of the closed form through the first value (docs/method.md, "Evenly spaced outputs").
+/// max |y| + g_step (g_step = (|F| + |band| + |intercept|) I0(dt): g's terms may cancel) and,
+/// E <= 1, never amplifies the error carried in, so `steps` steps stay within this of the
+/// closed form through the first value (docs/method.md, "Evenly spaced outputs").
 template <class T>
 [[nodiscard]] inline T output_run_allowance(T steps, T y_max, T g_step) noexcept {
     using std::abs;
