@@ -3,6 +3,7 @@
 // (segments, switches, intervals) is consistent.
 #include "example1.hpp"
 #include "sectan_catch.hpp"
+#include "two_orders.hpp"
 
 #include <sectan/sectan.hpp>
 
@@ -407,4 +408,33 @@ TEST_CASE("solution parts: broken parts get a clear error", "[core]") {
     p.max_width = std::numeric_limits<double>::quiet_NaN();
     CHECK_THROWS_WITH(S::from_parts(p), SECTAN_CATCH_CONTAINS("max_width = nan"));
     CHECK_THROWS_WITH(sectan::forcing::sampled<double>({}, 1.0), SECTAN_CATCH_CONTAINS("no panels"));
+}
+
+TEST_CASE("adaptive cells: the same whatever order they are built in, and sized to the strip target", "[core]") {
+    // Cells grown from the seat's both sides in opposite orders are the same cells; each one's
+    // strip is within the target (0.9 width_tol) and, away from the domain's end, uses >= 0.9 of
+    // it (grow_from solves strip(h) = 0.95 target), so no cell is narrower than it needs to be.
+    for (const double l : {2.0, 2.2, 3.0}) {
+        sectan::options o;
+        o.width_tol = 1e-4;
+        const sectan::power_law r{0.4, l};
+        auto [a, b] = engines_grown_both_ways(r, o, false);
+        REQUIRE(a.cells().size() == b.cells().size());
+        const double target = 0.9 * 1e-4;
+        double least = 1.0;
+        for (std::size_t i = 0; i < a.cells().size(); ++i) {
+            const auto &x = a.cells().cells()[i], &y = b.cells().cells()[i];
+            INFO("l = " << l << ", cell [" << x.lo << ", " << x.hi << "]");
+            CHECK(x.lo == y.lo);
+            CHECK(x.hi == y.hi);
+            CHECK(x.above == y.above);
+            CHECK(x.below == y.below);
+            const double used = x.strip(100.0) / target;
+            CHECK(used <= 1.0);
+            // The seat's cell (width_at: halving/doubling) and the one at the domain's end are not grow_from's.
+            if (x.lo > 0.0 && !(x.lo <= 3.0 && x.hi >= 3.0)) least = std::min(least, used);
+        }
+        INFO("l = " << l);
+        CHECK(least >= 0.9);
+    }
 }

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <complex>
 #include <cstddef>
+#include <type_traits>
 
 namespace sectan::numeric {
 
@@ -22,8 +23,49 @@ template <class T>
     return z == T(0) ? tau : -expm1(z) / a;
 }
 
+/// The fused monomial convolutions evaluate a fixed polynomial tuned to the 53-bit (and 24-bit)
+/// significand; other scalars (long double, autodiff jets) keep the adaptive series.
+template <class T>
+inline constexpr bool fused_kernels = std::is_same_v<T, double> || std::is_same_v<T, float>;
+/// phi_terms coefficients: the truncation is below 1e-19 relative for |x| <= 2 and j >= 1
+/// (docs/method.md "Rounding pads").
+inline constexpr std::size_t phi_terms = 24;
+
+/// Coefficients 1/(k + j)!, k < phi_terms, of phi_j(x) = sum_k x^k / (k + j)! (j <= 4), each
+/// rounded once from long double.
+template <class T>
+[[nodiscard]] inline const std::array<T, phi_terms>& phi_coefficients(int j) noexcept {
+    static const auto table = [] {
+        std::array<long double, phi_terms + 5> fact{};
+        fact[0] = 1.0L;
+        for (std::size_t m = 1; m < fact.size(); ++m) fact[m] = fact[m - 1] * static_cast<long double>(m);
+        std::array<std::array<T, phi_terms>, 5> c{};
+        for (std::size_t jj = 0; jj < 5; ++jj)
+            for (std::size_t k = 0; k < phi_terms; ++k) c[jj][k] = static_cast<T>(1.0L / fact[k + jj]);
+        return c;
+    }();
+    return table[static_cast<std::size_t>(j)];
+}
+/// sum_k c_k x^k for phi_terms coefficients, Estrin's scheme: a tree of depth 5 instead of a
+/// chain of 23 dependent multiply-adds (the crossing search's Newton steps wait on each value).
+template <class T>
+[[nodiscard]] inline T estrin(const std::array<T, phi_terms>& c, T x) noexcept {
+    static_assert(phi_terms == 24);
+    // Unrolled into scalars: a loop over small arrays is kept in memory at -O2.
+    const T x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
+    const T p0 = multiply_add(c[1], x, c[0]), p1 = multiply_add(c[3], x, c[2]), p2 = multiply_add(c[5], x, c[4]);
+    const T p3 = multiply_add(c[7], x, c[6]), p4 = multiply_add(c[9], x, c[8]), p5 = multiply_add(c[11], x, c[10]);
+    const T p6 = multiply_add(c[13], x, c[12]), p7 = multiply_add(c[15], x, c[14]), p8 = multiply_add(c[17], x, c[16]);
+    const T p9 = multiply_add(c[19], x, c[18]), p10 = multiply_add(c[21], x, c[20]), p11 = multiply_add(c[23], x, c[22]);
+    const T q0 = multiply_add(p1, x2, p0), q1 = multiply_add(p3, x2, p2), q2 = multiply_add(p5, x2, p4);
+    const T q3 = multiply_add(p7, x2, p6), q4 = multiply_add(p9, x2, p8), q5 = multiply_add(p11, x2, p10);
+    const T r0 = multiply_add(q1, x4, q0), r1 = multiply_add(q3, x4, q2), r2 = multiply_add(q5, x4, q4);
+    return multiply_add(multiply_add(r2, x8, r1), x8, r0);
+}
+
 /// exp(-a tau) and I0(a, tau) together: one exponential; (1 - e)/a loses nothing to cancellation
-/// once |a tau| > 0.5, below that expm1 keeps I0 accurate.
+/// once |a tau| > 0.5, below that expm1 keeps I0 accurate. (A phi_1 polynomial for both, as the
+/// monomials use, measured 84 instructions a call against this path's 74: glibc's exp is cheaper.)
 template <class T>
 struct decay_pair {
     T e, i0;
@@ -104,6 +146,26 @@ inline void monomial_convolutions(T a, T tau, int degree, Sink&& sink) {
             sink(n, in);
         }
         return;
+    }
+    if constexpr (fused_kernels<T>) {
+        // Fused: I_n = tau^(n+1) n! phi_(n+1)(-z), one polynomial for phi_(N+1), then
+        // phi_n = 1/n! + x phi_(n+1) downward (stable: |x| / (n + 1) <= 1 damps each step).
+        if (degree <= 3 && !(z < -upward_from)) {
+            const T x = -z;
+            std::array<T, 5> phi{};
+            const auto d = static_cast<std::size_t>(degree);
+            phi[d + 1] = estrin(phi_coefficients<T>(degree + 1), x);
+            for (std::size_t n = d; n >= 1; --n) phi[n] = multiply_add(x, phi[n + 1], reciprocal_factorial<T>(static_cast<int>(n)));
+            T tau_n1 = tau, n_fact = T(1);
+            for (std::size_t n = 0; n <= d; ++n) {
+                if (n > 0) {
+                    tau_n1 *= tau;
+                    n_fact *= T(n);
+                }
+                sink(static_cast<int>(n), tau_n1 * (n_fact * phi[n + 1]));
+            }
+            return;
+        }
     }
     // One series for the highest order, then the downward recurrence
     // I_{n-1} = (tau^n - a I_n) / n, stable here (each step damps errors by a*tau/n < 1).
