@@ -47,6 +47,11 @@ int main(int argc, char** argv) {
     std::string model_out;
     app.add_option("--model-out", model_out,
                    "recalibrated model to write (JSON schema sectan.surge_model/1: nominal plus the verdict's effects)");
+    // MMG family and priors (model/maneuvering.hpp, model/priors.hpp)
+    std::string maneuvering_cols, priors_path;
+    app.add_option("--maneuvering-columns", maneuvering_cols,
+                   "columns v,r,delta of the maneuvering / maneuvering4 effects (default v,r,delta)");
+    app.add_option("--priors", priors_path, "JSON of parameter priors: {\"key\": {lower, upper, sign, fixed}}");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -56,7 +61,7 @@ int main(int argc, char** argv) {
         dg::silence_solver_log(); // failed fits are reported in the diagnosis' own words
         // Outputs first: a clash or an unwritable folder fails before any work, nothing written.
         dg::check_outputs({{"--out", out_path}, {"--html", html_path}, {"--model-out", model_out}},
-                          {{"--data", data_path}, {"--model", model_path}, {"--holdout", holdout_path}});
+                          {{"--data", data_path}, {"--model", model_path}, {"--holdout", holdout_path}, {"--priors", priors_path}});
         std::vector<dg::derived_column> derived; // syntax errors before any work
         for (const auto& d : derive) derived.push_back(dg::parse_derive(d));
         auto columns = [&](dg::trial_data t) {
@@ -68,6 +73,10 @@ int main(int argc, char** argv) {
         terms.channels = sectan_diagnose::split_list(channels);
         dg::diagnosis_options opt;
         opt.registry = dg::catalogue_with_channels(terms);
+        dg::add_maneuvering(opt.registry, maneuvering_cols.empty()
+                                              ? dg::maneuvering_columns{}
+                                              : dg::parse_maneuvering_columns(sectan_diagnose::split_list(maneuvering_cols)));
+        if (!priors_path.empty()) opt.priors = dg::read_priors(priors_path);
         for (const auto& id : sectan_diagnose::split_list(effects)) { // unknown ids fail before any work
             const auto e = opt.registry.resolve(id);
             if (std::find(opt.effects.begin(), opt.effects.end(), e->id()) == opt.effects.end())
@@ -93,6 +102,8 @@ int main(int argc, char** argv) {
             files.emplace_back(model_out, dg::surge_model_text(dg::recalibrated_model(result, {derive, speed})));
         dg::write_files(files); // all, or none (the old files stay)
         dg::print_summary(result, std::cout);
+        dg::print_maneuvering(result, std::cout);
+        dg::print_prior_hits(result, std::cout);
     } catch (const std::exception& e) {
         std::cerr << "sectan-diagnose: error: " << e.what() << '\n';
         return 1;

@@ -14,12 +14,16 @@
 #include <sectan/diagnosis/data/window.hpp>
 #include <sectan/diagnosis/fit/solver_log.hpp>
 #include <sectan/diagnosis/model/channels.hpp>
+#include <sectan/diagnosis/model/maneuvering.hpp>
 #include <sectan/diagnosis/model/model.hpp>
+#include <sectan/diagnosis/model/priors.hpp>
 #include <sectan/diagnosis/model/resimulate.hpp>
 #include <sectan/diagnosis/model/surge_file.hpp>
 #include <sectan/diagnosis/pipeline/run.hpp>
 #include <sectan/diagnosis/report/html.hpp>
 #include <sectan/diagnosis/report/json.hpp>
+#include <sectan/diagnosis/report/maneuvering.hpp>
 #include <sectan/diagnosis/report/model_out.hpp>
 #include <sectan/diagnosis/report/output.hpp>
+#include <sectan/diagnosis/report/priors.hpp>
 #include <sectan/diagnosis/report/summary.hpp>

@@ -63,6 +63,7 @@ using fold_fitter = std::function<fit_result(const nominal_model&, const trial_d
     const auto lo = spec.lower_bounds(), hi = spec.upper_bounds();
     auto at = [](double x, double b) { return !std::isnan(b) && std::abs(x - b) <= 1e-6 * std::max(1.0, std::abs(b)); };
     for (std::size_t q = 0; q < keys.size() && q < theta.size(); ++q) {
+        if (lo[q] == hi[q]) continue; // fixed by a prior (model/priors.hpp): not fitted
         if (at(theta[q], lo[q]) || at(theta[q], hi[q])) flags[keys[q]] = "at_bound";
         else if ((q < cov_null.size() && cov_null[q]) || q >= stderr_theta.size() || !std::isfinite(stderr_theta[q]) ||
                  !(stderr_theta[q] > 1e-9 * std::abs(theta[q])) || // "+- 0": no parameter is known to 9 digits
@@ -154,7 +155,7 @@ inline fit_result fit_coarse_to_fine(const fold_fitter& fit, const nominal_model
     c.u0 = best.u0;
     c.rss = best.rss;
     c.n = best.n;
-    const std::size_t p_total = spec.size() + runs.size();
+    const std::size_t p_total = spec.size() - spec.fixed_indices().size() + runs.size(); // fitted parameters
     const double s2 = c.rss / double(std::max<std::size_t>(c.n - p_total, 1));
     for (std::size_t k = 0; k < spec.size(); ++k)
         c.stderr_params.push_back(k < best.cov_diag.size() ? std::sqrt(std::max(best.cov_diag[k], 0.0) * s2 * noise.inflation())

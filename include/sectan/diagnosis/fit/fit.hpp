@@ -17,6 +17,7 @@
 #include <ceres/covariance.h>
 #include <ceres/dynamic_autodiff_cost_function.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numeric>
@@ -46,6 +47,14 @@ struct candidate_spec {
     /// The effects' physical bounds in parameter order (NaN: none).
     [[nodiscard]] std::vector<double> lower_bounds() const { return concat(&effect::lower_bounds); }
     [[nodiscard]] std::vector<double> upper_bounds() const { return concat(&effect::upper_bounds); }
+    /// Parameters with lower == upper (fixed by a prior, model/priors.hpp): not fitted.
+    [[nodiscard]] std::vector<int> fixed_indices() const {
+        const auto lo = lower_bounds(), hi = upper_bounds();
+        std::vector<int> f;
+        for (std::size_t k = 0; k < lo.size(); ++k)
+            if (lo[k] == hi[k]) f.push_back(int(k));
+        return f;
+    }
 
 private:
     template <class Member>
@@ -142,6 +151,22 @@ namespace detail {
     return null;
 }
 
+/// null_directions over the free coordinates only (a fixed one has zero variance by design).
+[[nodiscard]] inline std::vector<char> null_directions_free(const std::vector<double>& c, std::size_t p,
+                                                            const std::vector<int>& fixed) {
+    if (fixed.empty()) return null_directions(c, p);
+    std::vector<std::size_t> free;
+    for (std::size_t k = 0; k < p; ++k)
+        if (std::find(fixed.begin(), fixed.end(), int(k)) == fixed.end()) free.push_back(k);
+    std::vector<double> sub(free.size() * free.size());
+    for (std::size_t i = 0; i < free.size(); ++i)
+        for (std::size_t j = 0; j < free.size(); ++j) sub[i * free.size() + j] = c[free[i] * p + free[j]];
+    const auto n = null_directions(sub, free.size());
+    std::vector<char> out(p, 0);
+    for (std::size_t i = 0; i < free.size(); ++i) out[free[i]] = n[i];
+    return out;
+}
+
 } // namespace detail
 
 /// Fits `spec` on the listed runs from theta0 and per-run initial speeds u0.
@@ -190,12 +215,15 @@ namespace detail {
             problem.SetParameterBlockConstant(&res.u0[r]); // zero noise: the start is the measurement
         res.n += run.size();
     }
+    const auto fixed = spec.fixed_indices(); // lower == upper: a fixed prior (model/priors.hpp)
     if (p > 0) {
         for (std::size_t k = 0; k < p; ++k) {
+            if (std::find(fixed.begin(), fixed.end(), int(k)) != fixed.end()) continue; // Ceres wants lower < upper
             if (!std::isnan(lo[k])) problem.SetParameterLowerBound(res.theta.data(), int(k), lo[k]);
             if (!std::isnan(hi[k])) problem.SetParameterUpperBound(res.theta.data(), int(k), hi[k]);
         }
-        if (settings.fix_theta) problem.SetParameterBlockConstant(res.theta.data());
+        if (settings.fix_theta || fixed.size() == p) problem.SetParameterBlockConstant(res.theta.data());
+        else if (!fixed.empty()) problem.SetManifold(res.theta.data(), new ceres::SubsetManifold(int(p), fixed));
     }
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::DENSE_QR;
@@ -227,7 +255,7 @@ namespace detail {
     res.usable = summary.IsSolutionUsable() && std::isfinite(summary.final_cost);
     res.rss = 2.0 * summary.final_cost;
     for (std::size_t r = 0; r < runs.size(); ++r) res.u0[r] -= start_offset(spec, res.theta, data.runs[runs[r]]);
-    if (settings.covariance && p > 0 && res.usable && !settings.fix_theta) {
+    if (settings.covariance && p > fixed.size() && res.usable && !settings.fix_theta) {
         ceres::Covariance::Options co;
         co.algorithm_type = ceres::DENSE_SVD;
         co.null_space_rank = -1;
@@ -238,7 +266,7 @@ namespace detail {
             std::vector<double> c(p * p);
             cov.GetCovarianceBlock(res.theta.data(), res.theta.data(), c.data());
             for (std::size_t k = 0; k < p; ++k) res.cov_diag.push_back(c[k * p + k]);
-            res.cov_null = detail::null_directions(c, p);
+            res.cov_null = detail::null_directions_free(c, p, fixed);
         } else
             res.cov_null.assign(p, 1);
     }

@@ -285,15 +285,18 @@ public:
     }
     void add_resolver(resolver r) { resolvers_.push_back(std::move(r)); }
     void add_generator(generator g) { generators_.push_back(std::move(g)); }
+    /// Applied to every effect resolve() and defaults() hand out (e.g. a prior's bounds, model/priors.hpp).
+    using transform = std::function<effect_ptr(effect_ptr)>;
+    void add_transform(transform t) { transforms_.push_back(std::move(t)); }
 
     [[nodiscard]] const std::vector<effect_ptr>& fixed() const { return fixed_; }
 
     /// The effect with this id; throws input_error when no entry or resolver knows it.
     [[nodiscard]] effect_ptr resolve(const std::string& id) const {
         for (const auto& e : fixed_)
-            if (e->id() == id) return e;
+            if (e->id() == id) return transformed(e);
         for (const auto& r : resolvers_)
-            if (auto e = r(id)) return e;
+            if (auto e = r(id)) return transformed(std::move(e));
         std::string known;
         for (const auto& e : fixed_) known += (known.empty() ? "" : ", ") + e->id();
         throw sectan::input_error("unknown effect id '" + id + "' (known: " + known + ")");
@@ -304,13 +307,19 @@ public:
         std::vector<effect_ptr> out = fixed_;
         for (const auto& g : generators_)
             for (auto& e : g(data)) out.push_back(std::move(e));
+        for (auto& e : out) e = transformed(std::move(e));
         return out;
     }
 
 private:
+    [[nodiscard]] effect_ptr transformed(effect_ptr e) const {
+        for (const auto& t : transforms_) e = t(std::move(e));
+        return e;
+    }
     std::vector<effect_ptr> fixed_;
     std::vector<resolver> resolvers_;
     std::vector<generator> generators_;
+    std::vector<transform> transforms_;
 };
 
 /// The issue-6 catalogue, in the order of the issue's table.

@@ -7,8 +7,10 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace sectan::diagnosis {
@@ -18,6 +20,10 @@ struct nominal_model {
     double d = 0;             ///< resistance coefficient
     double l = 0;             ///< resistance exponent
     double thrust_factor = 1; ///< thrust multiplier
+    // Optional ship dimensions, for the nondimensional MMG form (model/maneuvering.hpp); NaN: not given.
+    double lpp = std::numeric_limits<double>::quiet_NaN();   ///< m, length between perpendiculars
+    double draft = std::numeric_limits<double>::quiet_NaN(); ///< m
+    double rho = std::numeric_limits<double>::quiet_NaN();   ///< kg/m^3, water density
 };
 
 /// Validates and converts a parsed model document; `source` names the file in messages.
@@ -48,6 +54,12 @@ struct nominal_model {
     if (m.thrust_factor <= 0)
         throw sectan::input_error(
             sectan::message(source, ": thrust_factor = ", m.thrust_factor, " must be positive"));
+    const std::pair<const char*, double*> dims[] = {{"lpp", &m.lpp}, {"draft", &m.draft}, {"rho", &m.rho}};
+    for (auto [name, x] : dims) {
+        if (!j.contains(name)) continue;
+        *x = field(name);
+        if (*x <= 0) throw sectan::input_error(sectan::message(source, ": ", name, " = ", *x, " must be positive"));
+    }
     return m;
 }
 
@@ -87,7 +99,11 @@ namespace detail {
 [[nodiscard]] inline nominal_model read_model(const std::string& path) { return parse_model(detail::read_json_file(path), path); }
 
 [[nodiscard]] inline nlohmann::json to_json(const nominal_model& m) {
-    return {{"mass", m.mass}, {"d", m.d}, {"l", m.l}, {"thrust_factor", m.thrust_factor}};
+    nlohmann::json j = {{"mass", m.mass}, {"d", m.d}, {"l", m.l}, {"thrust_factor", m.thrust_factor}};
+    const std::pair<const char*, double> dims[] = {{"lpp", m.lpp}, {"draft", m.draft}, {"rho", m.rho}};
+    for (auto [name, x] : dims)
+        if (std::isfinite(x)) j[name] = x;
+    return j;
 }
 
 } // namespace sectan::diagnosis

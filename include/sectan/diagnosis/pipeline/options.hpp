@@ -7,6 +7,7 @@
 #include <sectan/diagnosis/fit/ambiguity.hpp>
 #include <sectan/diagnosis/fit/spans.hpp>
 #include <sectan/diagnosis/model/effects.hpp>
+#include <sectan/diagnosis/model/priors.hpp>
 
 #include <cstddef>
 #include <functional>
@@ -43,6 +44,8 @@ struct diagnosis_options : diagnose_options {
     std::optional<trial_data> holdout;
     /// Keep what the screening (data/screen.hpp) finds, reporting it only (`--keep-outliers`).
     bool keep_outliers = false;
+    /// Bounds, signs, fixed values per parameter key (`--priors`, model/priors.hpp).
+    std::optional<parameter_priors> priors;
 };
 
 } // namespace sectan::diagnosis

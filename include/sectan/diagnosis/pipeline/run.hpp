@@ -37,6 +37,7 @@ struct diagnosis_result {
     const trial_data data;                        ///< the data file's trials as diagnosed, after screening (drawn by the HTML report)
     const screening screened;                     ///< samples excluded (or, with keep_outliers, only found) in data and holdout
     const std::vector<run_refit> refits;          ///< the verdict's candidate (else the best) refitted per run
+    const std::optional<parameter_priors> priors; ///< the priors applied (diagnosis_options::priors)
 
     [[nodiscard]] const diagnosis_verdict& verdict() const { return findings.verdict; }
     /// "holdout file" or "leave-one-run-out" (the report's `heldout_method`).
@@ -74,7 +75,8 @@ inline holdout_summary holdout_step(diagnosis& d, const nominal_model& m, const 
         holdout = screen_trials(*o.holdout, o.keep_outliers, found);
         check_admissible(*holdout);
     }
-    auto d = detail::rank_candidates(m, used, o.registry, o);
+    const auto registry = registry_with_priors(o.registry, o.effects, o.priors, used); // unknown keys fail here
+    auto d = detail::rank_candidates(m, used, registry, o);
     std::optional<holdout_summary> hs;
     if (holdout) hs = detail::holdout_step(d, m, *holdout, o.start_sigmas);
     auto amb = find_ambiguity(d.candidates, m, used, o.ambiguity);
@@ -82,7 +84,7 @@ inline holdout_summary holdout_step(diagnosis& d, const nominal_model& m, const 
     auto refits = d.candidates.empty() ? std::vector<run_refit>{}
                                        : refit_per_run(m, used, d.candidates[d.verdict.candidate], &d.band);
     return {std::move(d),   std::move(hs),    std::move(amb), static_cast<const diagnose_options&>(o),
-            std::move(used), std::move(found), std::move(refits)};
+            std::move(used), std::move(found), std::move(refits), o.priors};
 }
 
 } // namespace sectan::diagnosis

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <sectan/diagnosis/pipeline/run.hpp>
+#include <sectan/diagnosis/report/maneuvering.hpp>
+#include <sectan/diagnosis/report/priors.hpp>
 #include <sectan/diagnosis/report/output.hpp>
 #include <sectan/error.hpp>
 
@@ -161,6 +163,8 @@ inline nlohmann::json candidate_json(const candidate_result& c) {
     for (const auto& run : r.data.runs) report["run_time_offsets"][run.label] = run.t_offset;
     report["heldout_method"] = r.heldout_method();
     if (r.holdout) report["holdout"] = to_json(*r.holdout);
+    if (auto m = maneuvering_json(r); !m.is_null()) report["maneuvering"] = std::move(m); // report/maneuvering.hpp
+    if (auto p = priors_json(r); !p.is_null()) report["priors"] = std::move(p);           // report/priors.hpp
     return report;
 }
 
