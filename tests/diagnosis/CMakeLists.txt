@@ -10,6 +10,7 @@ sectan_add_test(test_diagnosis_decimate SOURCES test_decimate.cpp LIBRARIES sect
 sectan_add_test(test_diagnosis_output SOURCES test_output.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_derive SOURCES test_derive.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_model_out SOURCES test_model_out.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
+sectan_add_test(test_diagnosis_maneuvering SOURCES test_maneuvering.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_blind SOURCES test_blind.cpp LIBRARIES sectan::diagnosis
     LABELS diagnosis blind TIMEOUT 1200)
 set_tests_properties(test_diagnosis_blind PROPERTIES
@@ -94,6 +95,32 @@ if(TARGET sectan-diagnose AND TARGET sectan-synth)
     set_tests_properties(diagnosis_cli_scale PROPERTIES DEPENDS diagnosis_cli_synth)
     diagnosis_cli(diagnosis_cli_duplicate_key 1 "duplicate_key.json: key 'mass' appears twice in one object" ${_diag}
         --data ${_data}/short_run.csv --model ${_data}/duplicate_key.json --out ${_w}/x.json)
+    # --priors (model/priors.hpp): bad files name the file and the key; a binding bound is flagged.
+    diagnosis_cli(diagnosis_cli_priors_missing 1 "^sectan-diagnose: error: [^\n]*nosuch_priors.json: cannot open file\n$"
+        ${_diag} --data ${_data}/short_run.csv --model ${_data}/model.json --out ${_w}/x.json --priors ${_data}/nosuch_priors.json)
+    diagnosis_cli(diagnosis_cli_priors_bad_json 1 "priors_bad_json.json: invalid JSON \\(.*parse error at line 3, column 14"
+        ${_diag} --data ${_data}/short_run.csv --model ${_data}/model.json --out ${_w}/x.json --priors ${_data}/priors_bad_json.json)
+    diagnosis_cli(diagnosis_cli_priors_lower_upper 1 "priors_lower_upper.json: key 'engine_lag.tau': lower = 20 > upper = 5\n$"
+        ${_diag} --data ${_data}/short_run.csv --model ${_data}/model.json --out ${_w}/x.json --priors ${_data}/priors_lower_upper.json)
+    diagnosis_cli(diagnosis_cli_priors_fixed_outside 1 "priors_fixed_outside.json: key 'engine_lag.tau': fixed = 7 is outside \\[1, 5\\]\n$"
+        ${_diag} --data ${_data}/short_run.csv --model ${_data}/model.json --out ${_w}/x.json --priors ${_data}/priors_fixed_outside.json)
+    diagnosis_cli(diagnosis_cli_priors_wrong_type 1 "priors_wrong_type.json: key 'engine_lag.tau': 'upper' must be a finite number, got \"ten\"\n$"
+        ${_diag} --data ${_data}/short_run.csv --model ${_data}/model.json --out ${_w}/x.json --priors ${_data}/priors_wrong_type.json)
+    diagnosis_cli(diagnosis_cli_priors_unknown_key 1 "priors_unknown_key.json: key 'engine_lag.tau_x' is not a parameter of any candidate effect \\(known keys: engine_lag.tau, thrust_scale.eta\\)\n$"
+        ${_diag} --data ${_w}/lag.csv --model ${_w}/model.json --out ${_w}/x.json --effects engine_lag,thrust_scale
+        --priors ${_data}/priors_unknown_key.json)
+    diagnosis_cli(diagnosis_cli_priors_effect_bound 1 "priors_fixed_effect_bound.json: key 'engine_lag.tau': fixed = -1 is outside the effect's bounds \\[0, inf\\]\n$"
+        ${_diag} --data ${_w}/lag.csv --model ${_w}/model.json --out ${_w}/x.json --effects engine_lag
+        --priors ${_data}/priors_fixed_effect_bound.json)
+    diagnosis_cli(diagnosis_cli_priors_binding 0 "engine_lag.tau=5\\+-[^ ]* \\[at_bound\\].*prior bound: engine_lag: engine_lag.tau = 5 sits on its prior upper bound \\([^)]*priors_binding.json\\)"
+        ${_diag} --data ${_w}/lag.csv --model ${_w}/model.json --out ${_w}/priors_binding.json --effects engine_lag
+        --priors ${_data}/priors_binding.json --quiet)
+    diagnosis_cli(diagnosis_cli_model_bad_draft 1 "model_bad_draft.json: draft = -0.5 must be positive\n$"
+        ${_diag} --data ${_data}/short_run.csv --model ${_data}/model_bad_draft.json --out ${_w}/x.json)
+    diagnosis_cli(diagnosis_cli_maneuvering_columns 1 "--maneuvering-columns: expected 3 column names \\(v,r,delta\\), got 2\n$"
+        ${_diag} --data ${_data}/short_run.csv --model ${_data}/model.json --out ${_w}/x.json --maneuvering-columns v_b,r)
+    set_tests_properties(diagnosis_cli_priors_unknown_key diagnosis_cli_priors_effect_bound diagnosis_cli_priors_binding
+        PROPERTIES DEPENDS diagnosis_cli_synth)
 
     # Nothing lost (report/output.hpp): outputs checked before any work, written to a temporary
     # and renamed; KEEP = a file that must come out unchanged, ABSENT = one that must not appear.

@@ -47,6 +47,11 @@ struct parameter_priors {
     }
 };
 
+namespace detail {
+/// A bound for messages: NaN (none) as -inf / inf.
+[[nodiscard]] inline double shown_bound(double b, bool lower) { return std::isnan(b) ? (lower ? -INFINITY : INFINITY) : b; }
+} // namespace detail
+
 /// Validates a parsed priors document; messages name `source` and the key.
 [[nodiscard]] inline parameter_priors parse_priors(const nlohmann::json& j, const std::string& source) {
     if (!j.is_object())
@@ -85,8 +90,8 @@ struct parameter_priors {
                                                       p.sign.empty() ? "" : " (with sign " + p.sign + ")"));
         if (p.fixed && (*p.fixed < p.lower || *p.fixed > p.upper))
             throw sectan::input_error(sectan::message(at, ": fixed = ", *p.fixed, " is outside [",
-                                                      std::isnan(p.lower) ? -INFINITY : p.lower, ", ",
-                                                      std::isnan(p.upper) ? INFINITY : p.upper, "]"));
+                                                      detail::shown_bound(p.lower, true), ", ",
+                                                      detail::shown_bound(p.upper, false), "]"));
         if (p.fixed) p.lower = p.upper = *p.fixed;
         out.entries.push_back(std::move(p));
     }
@@ -157,6 +162,7 @@ private:
     return e;
 }
 
+
 /// `e` with the priors on its keys (`e` itself when it has none). The effect's own bounds are
 /// intersected with the prior's; an empty intersection, or a fixed value outside them, is an error.
 [[nodiscard]] inline effect_ptr with_priors(effect_ptr e, const parameter_priors& priors) {
@@ -170,13 +176,14 @@ private:
         const std::string at = priors.source + ": key '" + p->key + "'";
         if (p->fixed && ((!std::isnan(lo[q]) && *p->fixed < lo[q]) || (!std::isnan(hi[q]) && *p->fixed > hi[q])))
             throw sectan::input_error(sectan::message(at, ": fixed = ", *p->fixed, " is outside the effect's bounds [",
-                                                      lo[q], ", ", hi[q], "]"));
+                                                      detail::shown_bound(lo[q], true), ", ",
+                                                      detail::shown_bound(hi[q], false), "]"));
         if (!std::isnan(p->lower)) lo[q] = std::isnan(lo[q]) ? p->lower : std::max(lo[q], p->lower);
         if (!std::isnan(p->upper)) hi[q] = std::isnan(hi[q]) ? p->upper : std::min(hi[q], p->upper);
         if (lo[q] > hi[q])
-            throw sectan::input_error(sectan::message(at, ": the prior [", p->lower, ", ", p->upper,
-                                                      "] does not meet the effect's bounds (together [", lo[q], ", ",
-                                                      hi[q], "])"));
+            throw sectan::input_error(sectan::message(
+                at, ": the prior [", detail::shown_bound(p->lower, true), ", ", detail::shown_bound(p->upper, false),
+                "] does not meet the effect's bounds (together [", lo[q], ", ", hi[q], "])"));
     }
     if (!any) return e;
     if (const auto* c = dynamic_cast<const effects::channel_force*>(e.get()))
