@@ -31,7 +31,7 @@ inline constexpr std::string_view maneuvering4_id = "maneuvering4";
 
 namespace effects {
 
-class maneuvering : public effect {
+class maneuvering : public basic_effect<maneuvering> {
 public:
     maneuvering(maneuvering_columns c, bool quartic) : cols_(std::move(c)), quartic_(quartic) {
         const std::vector<channel_term> t{{{{cols_.v, 2}}},
@@ -60,21 +60,14 @@ public:
             if (auto why = t.skip_reason(data)) return id() + ": " + *why;
         return {};
     }
-    bool has_force() const override { return true; }
-    double force(const double* p, double u, const run_data& r, std::size_t i) const override {
-        return force_t(p, u, r, i);
-    }
-    jet force(const jet* p, const jet& u, const run_data& r, std::size_t i) const override {
-        return force_t(p, u, r, i);
-    }
-
-private:
     template <class T>
     T force_t(const T* p, const T& u, const run_data& r, std::size_t i) const {
         T f(0.0);
         for (std::size_t q = 0; q < terms_.size(); ++q) f = f + terms_[q].force(p + q, u, r, i);
         return f;
     }
+
+private:
     maneuvering_columns cols_;
     bool quartic_;
     std::vector<channel_force> terms_;
