@@ -76,6 +76,8 @@ diagnosis_options mmg_options() {
     return o;
 }
 
+std::string as_is(const std::string& s) { return s; }
+
 const candidate_result& find_candidate(const diagnosis_result& r, const std::string& id) {
     for (const auto& c : r.findings.candidates)
         if (c.spec.ids() == std::vector<std::string>{id}) return c;
@@ -179,6 +181,14 @@ TEST_CASE("priors: a fixed parameter stays fixed, the others are fitted") {
     const auto j = to_json(r);
     CHECK(j["priors"]["parameters"][0]["status"] == "fixed");
     CHECK(j["priors"]["entries"]["maneuvering.X_dd"]["fixed"] == X_dd);
+    // The HTML sections and the summary line carry the same numbers.
+    const auto mh = maneuvering_html(r, as_is), ph = priors_html(r, as_is);
+    CHECK(mh.find("<td class='l'>X_dd</td><td>-100</td>") != std::string::npos);
+    CHECK(ph.find("maneuvering.X_dd</td><td>-100</td><td class='l'>fixed") != std::string::npos);
+    std::ostringstream s;
+    print_maneuvering(r, s);
+    CHECK(s.str().find("maneuvering in maneuvering (U_ref ") == 0);
+    CHECK(s.str().find(" X_dd=-100+-0 N/rad^2 (X'=-+--) ") != std::string::npos); // no dimensions: no X'
 }
 
 TEST_CASE("priors: a bound that binds is flagged and keeps the candidate out of the verdict") {

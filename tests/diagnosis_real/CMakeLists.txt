@@ -51,6 +51,14 @@ if(TARGET sectan-diagnose)
         -DEDIT=${_root}/tests/diagnosis/edit_csv.cmake -P "${CMAKE_CURRENT_SOURCE_DIR}/dropout_check.cmake")
     set_tests_properties(diagnosis_real_kvlcc2_dropout PROPERTIES LABELS "real-data" TIMEOUT 900
         SKIP_REGULAR_EXPRESSION "SKIPPED:")
+    # Issue 16: the maneuvering family with the published X_vv, X_rr fixed by --priors (docs/kvlcc2.md 4b).
+    if(EXISTS "${_kvlcc2}/zigzag-dev.csv")
+        add_test(NAME diagnosis_real_kvlcc2_maneuvering_priors COMMAND ${CMAKE_COMMAND} -DEXPECT_RC=0
+            "-DEXPECT=verdict: explained by maneuvering maneuvering.X_dd=-2[34]\\.[0-9]+ maneuvering.X_rr=1655 maneuvering.X_vr=71[0-9][0-9] maneuvering.X_vv=-98.7 \\(held-out shrink 0.9[56]\\).*maneuvering in maneuvering \\(U_ref 0.9338 m/s\\)"
+            -DWORK=${_out} -P "${_cli}"
+            "-DCMD=${_diag}|--data|${_kvlcc2}/zigzag-dev.csv|--model|${CMAKE_CURRENT_SOURCE_DIR}/kvlcc2_model_mmg.json|--out|${_out}/kv_mmg.json|--jobs|2|--quiet|--derive|u_b=speed*cos(heading deg)+v*sin(heading deg)|--derive|v_b=-speed*sin(heading deg)+v*cos(heading deg)|--speed|u_b|--effects|maneuvering|--maneuvering-columns|v_b,r,delta|--priors|${CMAKE_CURRENT_SOURCE_DIR}/kvlcc2_priors_mmg.json")
+        set_tests_properties(diagnosis_real_kvlcc2_maneuvering_priors PROPERTIES LABELS "real-data" TIMEOUT 900)
+    endif()
     add_test(NAME diagnosis_browser_cli COMMAND ${CMAKE_COMMAND}
         -DHTML=${_out}/cli_report.html -DPNG=${_out}/cli_report.png -DFIGURES=4 -DWORK=${_out} -P "${_browser}")
     set_tests_properties(diagnosis_browser_cli PROPERTIES LABELS "diagnosis;browser" TIMEOUT 180
