@@ -8,7 +8,7 @@
 // surge equation on the thrust side like a channel term: each monomial is a channel_force
 // (model/channels.hpp), so column lookup and caching are that class's. The parameters are N per
 // unit of their monomial; nondimensional() converts them to the MMG form of Yasukawa & Yoshimura
-// (2015), docs/diagnosis.md "The maneuvering family".
+// (2015), docs/diagnosis.md "The maneuvering family and priors".
 #pragma once
 
 #include <sectan/diagnosis/model/channels.hpp>
@@ -17,6 +17,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace sectan::diagnosis {
@@ -84,6 +85,12 @@ inline void add_maneuvering(effect_registry& registry, maneuvering_columns c = {
         return nullptr;
     });
 }
+
+/// Why `--model-out` refuses the family: sectan.surge_model/1 and its stepper simulation know
+/// channel terms, not the family's column mapping.
+inline constexpr const char* maneuvering_model_out_error =
+    "--model-out cannot export the maneuvering family yet (sectan.surge_model/1 has no column mapping for it); "
+    "fit its terms as force:... channel terms to export them";
 
 /// Parses `--maneuvering-columns v_b,r,delta` (three column names, in the order v, r, delta).
 [[nodiscard]] inline maneuvering_columns parse_maneuvering_columns(const std::vector<std::string>& names) {

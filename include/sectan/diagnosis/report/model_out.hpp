@@ -4,6 +4,8 @@
 // not `explained` exports the nominal model alone (its status says so in "verdict").
 #pragma once
 
+#include <sectan/diagnosis/model/maneuvering.hpp>
+#include <sectan/diagnosis/model/priors.hpp>
 #include <sectan/diagnosis/model/surge_file.hpp>
 #include <sectan/diagnosis/pipeline/run.hpp>
 
@@ -39,6 +41,8 @@ struct model_out_info {
         if (!best) throw sectan::invalid_argument("recalibrated_model: the verdict's candidate is not in the ranking");
         std::size_t off = 0;
         for (const auto& e : best->spec.effects) {
+            if (dynamic_cast<const effects::maneuvering*>(&underlying(*e))) // model/maneuvering.hpp
+                throw sectan::input_error(maneuvering_model_out_error);
             fitted_effect fe{e, {}, {}};
             for (std::size_t q = 0; q < e->size(); ++q, ++off) {
                 fe.value.push_back(best->params.at(off));
