@@ -55,8 +55,9 @@ if(TARGET sectan-diagnose)
     if(EXISTS "${_kvlcc2}/zigzag-dev.csv")
         add_test(NAME diagnosis_real_kvlcc2_maneuvering_priors COMMAND ${CMAKE_COMMAND} -DEXPECT_RC=0
             "-DEXPECT=verdict: explained by maneuvering maneuvering.X_dd=-2[34]\\.[0-9]+ maneuvering.X_rr=1655 maneuvering.X_vr=71[0-9][0-9] maneuvering.X_vv=-98.7 \\(held-out shrink 0.9[56]\\).*maneuvering in maneuvering \\(U_ref 0.9338 m/s\\)"
-            -DWORK=${_out} -P "${_cli}"
-            "-DCMD=${_diag}|--data|${_kvlcc2}/zigzag-dev.csv|--model|${CMAKE_CURRENT_SOURCE_DIR}/kvlcc2_model_mmg.json|--out|${_out}/kv_mmg.json|--jobs|2|--quiet|--derive|u_b=speed*cos(heading deg)+v*sin(heading deg)|--derive|v_b=-speed*sin(heading deg)+v*cos(heading deg)|--speed|u_b|--effects|maneuvering|--maneuvering-columns|v_b,r,delta|--priors|${CMAKE_CURRENT_SOURCE_DIR}/kvlcc2_priors_mmg.json")
+            -DWORK=${_out}
+            "-DCMD=${_diag}|--data|${_kvlcc2}/zigzag-dev.csv|--model|${CMAKE_CURRENT_SOURCE_DIR}/kvlcc2_model_mmg.json|--out|${_out}/kv_mmg.json|--jobs|2|--quiet|--derive|u_b=speed*cos(heading deg)+v*sin(heading deg)|--derive|v_b=-speed*sin(heading deg)+v*cos(heading deg)|--speed|u_b|--effects|maneuvering|--maneuvering-columns|v_b,r,delta|--priors|${CMAKE_CURRENT_SOURCE_DIR}/kvlcc2_priors_mmg.json"
+            -P "${_cli}")
         set_tests_properties(diagnosis_real_kvlcc2_maneuvering_priors PROPERTIES LABELS "real-data" TIMEOUT 900)
     endif()
     add_test(NAME diagnosis_browser_cli COMMAND ${CMAKE_COMMAND}
