@@ -188,7 +188,7 @@ TEST_CASE("priors: a fixed parameter stays fixed, the others are fitted") {
     std::ostringstream s;
     print_maneuvering(r, s);
     CHECK(s.str().find("maneuvering in maneuvering (U_ref ") == 0);
-    CHECK(s.str().find(" X_dd=-100+-0 N/rad^2 (X'=-+--) ") != std::string::npos); // no dimensions: no X'
+    CHECK(s.str().find(" X_dd=-100+-0 N/rad^2 (X'=-+--)\n") != std::string::npos); // no dimensions: no X'
 }
 
 TEST_CASE("priors: a bound that binds is flagged and keeps the candidate out of the verdict") {
