@@ -9,6 +9,7 @@
 #include <sectan/diagnosis/fit/spans.hpp>
 #include <sectan/diagnosis/model/effects.hpp>
 #include <sectan/diagnosis/pipeline/bootstrap_settings.hpp>
+#include <sectan/diagnosis/model/priors.hpp>
 
 #include <cstddef>
 #include <functional>
@@ -50,6 +51,8 @@ struct diagnosis_options : diagnose_options {
     /// The non-parametric discrepancy fitted when the verdict is unexplained or leaves residual
     /// spans (fit/discrepancy.hpp; `--no-discrepancy`, `--discrepancy-segments`).
     discrepancy_settings discrepancy;
+    /// Bounds, signs, fixed values per parameter key (`--priors`, model/priors.hpp).
+    std::optional<parameter_priors> priors;
 };
 
 } // namespace sectan::diagnosis

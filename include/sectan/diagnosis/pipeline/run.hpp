@@ -44,6 +44,7 @@ struct diagnosis_result {
     /// What the verdict's model (the nominal one when unexplained) misses, as a smooth force;
     /// set when the verdict is unexplained or leaves residual spans (discrepancy_step).
     const std::optional<discrepancy_result> discrepancy;
+    const std::optional<parameter_priors> priors; ///< the priors applied (diagnosis_options::priors)
 
     [[nodiscard]] const diagnosis_verdict& verdict() const { return findings.verdict; }
     /// "holdout file" or "leave-one-run-out" (the report's `heldout_method`).
@@ -93,7 +94,8 @@ inline std::optional<discrepancy_result> discrepancy_step(const diagnosis& d, co
         holdout = screen_trials(*o.holdout, o.keep_outliers, found);
         check_admissible(*holdout);
     }
-    auto d = detail::rank_candidates(m, used, o.registry, o);
+    const auto registry = registry_with_priors(o.registry, o.effects, o.priors, used); // unknown keys fail here
+    auto d = detail::rank_candidates(m, used, registry, o);
     std::optional<holdout_summary> hs;
     if (holdout) hs = detail::holdout_step(d, m, *holdout, o.start_sigmas);
     auto amb = find_ambiguity(d.candidates, m, used, o.ambiguity);
@@ -110,7 +112,8 @@ inline std::optional<discrepancy_result> discrepancy_step(const diagnosis& d, co
     }
     auto disc = detail::discrepancy_step(d, m, used, o.discrepancy);
     return {std::move(d),    std::move(hs),    std::move(amb),    static_cast<const diagnose_options&>(o),
-            std::move(used), std::move(found), std::move(refits), std::move(boot), std::move(disc)};
+            std::move(used), std::move(found), std::move(refits), std::move(boot), std::move(disc),
+            o.priors};
 }
 
 } // namespace sectan::diagnosis

@@ -5,6 +5,8 @@
 #include <sectan/diagnosis/pipeline/run.hpp>
 #include <sectan/diagnosis/report/bootstrap.hpp>
 #include <sectan/diagnosis/report/discrepancy.hpp>
+#include <sectan/diagnosis/report/maneuvering.hpp>
+#include <sectan/diagnosis/report/priors.hpp>
 #include <sectan/diagnosis/report/output.hpp>
 #include <sectan/error.hpp>
 
@@ -165,6 +167,8 @@ inline nlohmann::json candidate_json(const candidate_result& c) {
     if (r.holdout) report["holdout"] = to_json(*r.holdout);
     report["bootstrap"] = r.bootstrap ? bootstrap_json(*r.bootstrap) : nlohmann::json(nullptr);
     report["discrepancy"] = discrepancy_json(r);
+    if (auto m = maneuvering_json(r); !m.is_null()) report["maneuvering"] = std::move(m); // report/maneuvering.hpp
+    if (auto p = priors_json(r); !p.is_null()) report["priors"] = std::move(p);           // report/priors.hpp
     return report;
 }
 
