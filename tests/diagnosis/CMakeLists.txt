@@ -125,9 +125,6 @@ if(TARGET sectan-diagnose AND TARGET sectan-synth)
         ${_diag} --data ${_data}/short_run.csv --model ${_data}/model_bad_draft.json --out ${_w}/x.json)
     diagnosis_cli(diagnosis_cli_maneuvering_columns 1 "--maneuvering-columns: expected 3 column names \\(v,r,delta\\), got 2\n$"
         ${_diag} --data ${_data}/short_run.csv --model ${_data}/model.json --out ${_w}/x.json --maneuvering-columns v_b,r)
-    diagnosis_cli(diagnosis_cli_model_out_maneuvering 1 "error: --model-out cannot export the maneuvering family yet"
-        ${_diag} --data ${_data}/short_run.csv --model ${_data}/model.json --out ${_w}/x.json --model-out ${_w}/m.json
-        --effects maneuvering)
     set_tests_properties(diagnosis_cli_priors_unknown_key diagnosis_cli_priors_effect_bound diagnosis_cli_priors_binding
         PROPERTIES DEPENDS diagnosis_cli_synth)
 

@@ -2,14 +2,17 @@
 // a known MMG truth recovered within its standard errors, the nondimensional form against a hand
 // computation, a fixed prior that stays fixed, a binding prior bound that is flagged, bad priors.
 #include "diagnosis_catch.hpp"
+#include "resim_check.hpp"
 
 #include <sectan/diagnosis/model/maneuvering.hpp>
 #include <sectan/diagnosis/model/priors.hpp>
 #include <sectan/diagnosis/pipeline/run.hpp>
 #include <sectan/diagnosis/report/json.hpp>
 #include <sectan/diagnosis/report/maneuvering.hpp>
+#include <sectan/diagnosis/report/model_out.hpp>
 #include <sectan/diagnosis/report/priors.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -17,6 +20,7 @@
 #include <string>
 
 using namespace sectan::diagnosis;
+using namespace sectan::diagnosis::test_support;
 
 namespace {
 
@@ -107,6 +111,37 @@ TEST_CASE("maneuvering: a known MMG truth is recovered within its standard error
     CHECK(j["maneuvering"]["candidates"][0]["coefficients"]["X_vr"]["nondim"].is_null());
     CHECK(j["maneuvering"]["candidates"][0]["coefficients"]["X_vr"]["value"].get<double>() == c.params[1]);
     CHECK(!j.contains("priors"));
+}
+
+TEST_CASE("maneuvering: --model-out exports the family as its channel terms; re-simulated runs sit in the bracket") {
+    const auto r = run_diagnosis(ship, mmg_data(11), mmg_options());
+    REQUIRE(r.verdict().effects == std::vector<std::string>{"maneuvering"});
+    const auto& c = find_candidate(r, "maneuvering");
+    const auto file = parse_surge_model(to_json(recalibrated_model(r)), "exported");
+    REQUIRE(file.effects.size() == 4);
+    const std::vector<std::string> ids{"force:v^2", "force:v*r", "force:r^2", "force:delta^2"};
+    for (std::size_t q = 0; q < 4; ++q) {
+        CHECK(file.effects[q].effect->id() == ids[q]);
+        CHECK(file.effects[q].value == std::vector<double>{c.params[q]});
+        CHECK(file.effects[q].stderr_value == std::vector<double>{c.stderr_params[q]});
+    }
+    auto inputs = file.inputs;
+    std::sort(inputs.begin(), inputs.end());
+    CHECK(inputs == std::vector<std::string>{"delta", "r", "thrust", "v"});
+    // Runs of another seed, re-simulated by the stepper from the file: within bracket +- noise;
+    // the nominal model alone (the control) is not.
+    auto control = to_json(file);
+    control["effects"] = nlohmann::json::array();
+    const surge_simulation with(file), without(parse_surge_model(control, "control"));
+    const double sigma = 0.002;
+    for (const auto& run : mmg_data(12, sigma).runs) {
+        const auto good = check_run(with.bracket(run, start_state(with, run)), run.speed, sigma);
+        const auto bad = check_run(without.bracket(run, start_state(without, run)), run.speed, sigma);
+        INFO("run " << run.label << ": rms outside " << good.rms_outside << " with the family, " << bad.rms_outside
+                    << " without");
+        CHECK(good.explained(sigma));
+        CHECK_FALSE(bad.explained(sigma));
+    }
 }
 
 TEST_CASE("maneuvering: nondimensional form against a hand computation") {

@@ -97,9 +97,6 @@ int main(int argc, char** argv) {
                                               ? dg::maneuvering_columns{}
                                               : dg::parse_maneuvering_columns(sectan_diagnose::split_list(maneuvering_cols)));
         if (!priors_path.empty()) opt.priors = dg::read_priors(priors_path);
-        for (const auto& id : sectan_diagnose::split_list(effects)) // before any work, not after the fits
-            if (!model_out.empty() && (id == dg::maneuvering_id || id == dg::maneuvering4_id))
-                throw sectan::input_error(dg::maneuvering_model_out_error);
         for (const auto& id : sectan_diagnose::split_list(effects)) { // unknown ids fail before any work
             const auto e = opt.registry.resolve(id);
             if (std::find(opt.effects.begin(), opt.effects.end(), e->id()) == opt.effects.end())

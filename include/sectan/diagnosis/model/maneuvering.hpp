@@ -35,12 +35,14 @@ namespace effects {
 class maneuvering : public basic_effect<maneuvering> {
 public:
     maneuvering(maneuvering_columns c, bool quartic) : cols_(std::move(c)), quartic_(quartic) {
-        const std::vector<channel_term> t{{{{cols_.v, 2}}},
-                                          {{{cols_.v}, {cols_.r}}},
-                                          {{{cols_.r, 2}}},
-                                          {{{cols_.delta, 2}}},
-                                          {{{cols_.v, 4}}}};
-        for (std::size_t q = 0; q < (quartic_ ? 5u : 4u); ++q) terms_.emplace_back(t[q]);
+        for (const auto& t : terms()) terms_.emplace_back(t);
+    }
+    /// The monomials, in the order of param_names(): the family is their sum, so it is exported
+    /// (`--model-out`) as these channel terms.
+    [[nodiscard]] std::vector<channel_term> terms() const {
+        std::vector<channel_term> t{{{{cols_.v, 2}}}, {{{cols_.v}, {cols_.r}}}, {{{cols_.r, 2}}}, {{{cols_.delta, 2}}}};
+        if (quartic_) t.push_back({{{cols_.v, 4}}});
+        return t;
     }
     [[nodiscard]] const maneuvering_columns& columns() const { return cols_; }
     [[nodiscard]] bool quartic() const { return quartic_; }
@@ -85,12 +87,6 @@ inline void add_maneuvering(effect_registry& registry, maneuvering_columns c = {
         return nullptr;
     });
 }
-
-/// Why `--model-out` refuses the family: sectan.surge_model/1 and its stepper simulation know
-/// channel terms, not the family's column mapping.
-inline constexpr const char* maneuvering_model_out_error =
-    "--model-out cannot export the maneuvering family yet (sectan.surge_model/1 has no column mapping for it); "
-    "fit its terms as force:... channel terms to export them";
 
 /// Parses `--maneuvering-columns v_b,r,delta` (three column names, in the order v, r, delta).
 [[nodiscard]] inline maneuvering_columns parse_maneuvering_columns(const std::vector<std::string>& names) {

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -40,15 +41,39 @@ struct model_out_info {
         }
         if (!best) throw sectan::invalid_argument("recalibrated_model: the verdict's candidate is not in the ranking");
         std::size_t off = 0;
+        auto stderr_at = [&](std::size_t q) { return q < best->stderr_params.size() ? best->stderr_params[q] : std::nan(""); };
         for (const auto& e : best->spec.effects) {
-            if (dynamic_cast<const effects::maneuvering*>(&underlying(*e))) // model/maneuvering.hpp
-                throw sectan::input_error(maneuvering_model_out_error);
+            if (const auto* mm = dynamic_cast<const effects::maneuvering*>(&underlying(*e))) {
+                // The family is a sum of channel terms (model/maneuvering.hpp): exported as those,
+                // which the file format and the stepper know. A term the verdict also has on its
+                // own is one monomial: the values add, and the error of the sum is not known
+                // without the covariance, so it is left out (null).
+                const auto channel_terms = catalogue_with_channels();
+                for (const auto& t : mm->terms()) {
+                    const double value = best->params.at(off), se = stderr_at(off);
+                    ++off;
+                    auto same = std::find_if(m.effects.begin(), m.effects.end(),
+                                             [&](const fitted_effect& x) { return x.effect->id() == t.id(); });
+                    if (same != m.effects.end()) {
+                        same->value[0] += value;
+                        same->stderr_value[0] = std::nan("");
+                    } else
+                        m.effects.push_back({channel_terms.resolve(t.id()), {value}, {se}});
+                }
+                continue;
+            }
             fitted_effect fe{e, {}, {}};
             for (std::size_t q = 0; q < e->size(); ++q, ++off) {
                 fe.value.push_back(best->params.at(off));
-                fe.stderr_value.push_back(off < best->stderr_params.size() ? best->stderr_params[off] : std::nan(""));
+                fe.stderr_value.push_back(stderr_at(off));
             }
-            m.effects.push_back(std::move(fe));
+            if (auto same = std::find_if(m.effects.begin(), m.effects.end(),
+                                         [&](const fitted_effect& x) { return x.effect->id() == e->id(); });
+                same != m.effects.end()) { // a term of an earlier family
+                same->value[0] += fe.value[0];
+                same->stderr_value[0] = std::nan("");
+            } else
+                m.effects.push_back(std::move(fe));
         }
     }
     std::vector<effect_ptr> used;
