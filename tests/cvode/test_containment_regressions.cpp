@@ -86,6 +86,22 @@ TEST_CASE("campaign problems replayed by seed and index", "[cvode][property]") {
     }
 }
 
+TEST_CASE("regression: crossings the bound passes in less than one rounding unit of t", "[cvode][property][regression]") {
+    // Concave signed power laws near y = 0 with width_tol ~ 1e-6: the cell padding (~1e-14) is
+    // smaller than what the bound moves in one ulp of t (|y'| ulp(t)), so no representable time
+    // puts it within pad/4 of the level. These six were refused ("cannot locate the time the
+    // lower bound crosses y = ... finely enough") until the crossing search learnt to end such a
+    // segment one ulp past the level on a widened line (engine/widen.hpp).
+    sectan::cvode::solver cv;
+    for (const std::uint64_t i : {28342, 28584, 48684, 50321, 71593, 75327}) {
+        const auto p = containment::make_problem(20261214, i);
+        const auto v = containment::check(p, cv);
+        INFO("problem " << i << ": " << containment::describe(p) << v.detail);
+        CHECK(v.result == containment::status::ok);
+        CHECK(v.checks == p.times.size());
+    }
+}
+
 // Reduced from campaign failures (seed 20261214). Each is a valid problem on which the engine
 // must produce a bracket that contains the reference.
 TEST_CASE("regression: coasting through an outermost edge with a concave signed power law",

@@ -12,6 +12,12 @@
 // oscillation all end this way, and switching early is safe because near an edge the lines of both
 // neighbouring cells are valid). Rounding is absorbed by the padding and by outward rounding of
 // every value that starts a new segment.
+//
+// When the bound moves more than eta/4 within one rounding unit of t (tiny paddings near y = 0,
+// large |t|), no representable time puts it within eta/4 of the level. The search then ends the
+// segment at the first representable time past the level and reports the enclosure of the last
+// slab (`widened`): the tracker widens the segment's line to a cell padded far enough to cover
+// it (engine/widen.hpp), so the bound switches late but stays a bound.
 #pragma once
 
 #include <sectan/engine/bisection.hpp>
@@ -44,7 +50,19 @@ struct crossing {
     T t;
     T y;
     int dir; // +1 reached the level above, -1 the level below
+    /// The level could not be met within eta/4 (see the file comment): t is the first
+    /// representable time past it, and `reach` encloses the segment's exact flow on its last slab.
+    bool widened = false;
+    range<T> reach{T(0), T(0)};
 };
+
+/// The refusal left when not even a widened line can cover the overshoot (widen.hpp).
+template <class T>
+[[nodiscard]] solver_error unlocatable_crossing(bound side, T level, T t, T eta) {
+    return solver_error(message("cannot locate the time the ", side == bound::lower ? "lower" : "upper", " bound crosses y = ", level,
+                                " near t = ", t, " finely enough (it moves more than the cell padding ", eta,
+                                " within one rounding unit of t): use a wider scalar type or rescale time"));
+}
 
 template <class T, class F>
 class crossing_search {
@@ -71,12 +89,7 @@ public:
             const slab s = stack.pop();
             const T y2 = value(s.t2);
             const T dt = s.t2 - s.t1;
-            const auto [e, i0] = decay_and_integral(w_.a, dt);
-            const range<T> g = f_.range_on(s.t1, s.t2) + w_.shift;
-            check_enclosure(g, s.t1, s.t2);
-            const T lo_end = s.y1 * e + g.lo * i0, hi_end = s.y1 * e + g.hi * i0;
-            const T pad = rounding::slab<T> * (abs(s.y1) + std::max(abs(g.lo), abs(g.hi)) * i0);
-            const range<T> enc = widen(range<T>{std::min({s.y1, lo_end, y2}), std::max({s.y1, hi_end, y2})}, pad);
+            const auto [g, enc] = enclose(s, y2);
             if (enc.hi < w_.up && enc.lo > w_.dn) continue;
             const range<T> slope = g + (-w_.a) * enc;
             // Monotone slab that ends past a level: its only crossing is the one Newton already
@@ -109,6 +122,21 @@ private:
     struct slab {
         T t1, y1, t2;
     };
+    struct slab_bounds {
+        range<T> g;   // the right-hand side's forcing part F + shift on the slab
+        range<T> enc; // every value the exact flow takes on the slab
+    };
+    /// The slab's enclosure (file comment): the hull of y(t1), y(t2) and the ends of the flows
+    /// under the forcing's extremes, padded for rounding.
+    [[nodiscard]] slab_bounds enclose(const slab& s, T y2) const {
+        using std::abs;
+        const auto [e, i0] = decay_and_integral(w_.a, s.t2 - s.t1);
+        const range<T> g = f_.range_on(s.t1, s.t2) + w_.shift;
+        check_enclosure(g, s.t1, s.t2);
+        const T lo_end = s.y1 * e + g.lo * i0, hi_end = s.y1 * e + g.hi * i0;
+        const T pad = rounding::slab<T> * (abs(s.y1) + std::max(abs(g.lo), abs(g.hi)) * i0);
+        return {g, widen(range<T>{std::min({s.y1, lo_end, y2}), std::max({s.y1, hi_end, y2})}, pad)};
+    }
     /// Newton on y(t) = level (the level y' points to): t_past a little beyond its landing point
     /// (t_w when there is no clear prediction), and the landing point itself when Newton met the
     /// level to within eta/8 there (dir = 0 otherwise).
@@ -177,11 +205,24 @@ private:
         if (!(abs(y - level) <= w_.eta / T(4)) && w_.a < T(0))
             throw blow_up_error(message("the ", side, " bound grows without limit: it reached y = ", y, " at t = ", t,
                                         " on a decreasing resistance (finite-time blow-up)"));
-        if (!(abs(y - level) <= w_.eta / T(4)))
-            throw solver_error(message("cannot locate the time the ", side, " bound crosses y = ", level, " near t = ", t,
-                                       " finely enough (it moves more than the cell padding ", w_.eta,
-                                       " within one rounding unit of t): use a wider scalar type or rescale time"));
+        if (!(abs(y - level) <= w_.eta / T(4))) return overshoot(s, level, dir, t);
         return {true, t, y, dir};
+    }
+
+    /// The monotone slab s ends past the level, but no time puts the bound within eta/4 of it:
+    /// bisect to adjacent representable times a < b with the level reached at b only, and end at
+    /// b with the enclosure of [a, b] (the flow is monotone on s, so before a it stayed on the near
+    /// side of y(a), inside the padded cell).
+    [[nodiscard]] crossing<T> overshoot(const slab& s, T level, int dir, T t_newton) const {
+        auto beyond = [&](T y) { return dir > 0 ? !(y < level) : !(y > level); };
+        T ta = s.t1, tb = s.t2;
+        if (t_newton > ta && t_newton < tb) (beyond(value(t_newton)) ? tb : ta) = t_newton;
+        for (T m = ta + (tb - ta) / T(2); m > ta && m < tb; m = ta + (tb - ta) / T(2)) (beyond(value(m)) ? tb : ta) = m;
+        const T yb = value(tb);
+        crossing<T> c{true, tb, yb, dir};
+        c.widened = true;
+        c.reach = enclose({ta, value(ta), tb}, yb).enc;
+        return c;
     }
 
     const F& f_;

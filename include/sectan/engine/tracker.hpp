@@ -10,6 +10,7 @@
 #include <sectan/engine/closed_form.hpp>
 #include <sectan/engine/crossing.hpp>
 #include <sectan/engine/partition.hpp>
+#include <sectan/engine/widen.hpp>
 #include <sectan/forcing.hpp>
 #include <sectan/numeric/rounding.hpp>
 #include <sectan/segment.hpp>
@@ -153,6 +154,10 @@ private:
         const crossing_search<T, F> search(f, {a, shift, t_s, y_s, t_w, up, dn, eta, side_});
         const crossing<T> h = search.first();
         const T t_e = h.found ? h.t : t_w;
+        // A crossing located only to the first representable time past the level: the segment
+        // runs on its cell widened to cover the overshoot (widen.hpp).
+        const T widened = h.widened ? widened_allowance(part_->resistance(), c, side_, range<T>{std::min(h.reach.lo, dn), std::max(h.reach.hi, up)}, t_e - t_s) : T(0);
+        if (!(widened >= T(0))) throw unlocatable_crossing(side_, h.dir > 0 ? up : dn, t_e, eta);
         T y_end, rounding;
         if constexpr (PiecewiseConstantForcing<F, T>) {
             // The allowance of a constant step depends on the cell and the step length only, so
@@ -160,10 +165,10 @@ private:
             using std::abs;
             const auto [e, i0] = decay_and_integral(a, t_e - t_s);
             const T force = T(f.piece_value(t_s));
-            rounding = constant_step_rounding(c, y_s, e, i0, abs(shift), abs(force) * i0);
+            rounding = constant_step_rounding(c, y_s, e, i0, abs(shift), abs(force) * i0) + widened;
             y_end = h.found ? h.y + sgn() * rounding : constant_step_end(y_s, e, force, i0, constant_step_term(shift, i0, sgn(), rounding));
         } else {
-            rounding = rounding_of(f, a, shift, t_s, y_s, t_e);
+            rounding = rounding_of(f, a, shift, t_s, y_s, t_e) + widened;
             y_end = (h.found ? h.y : search.value(t_w)) + sgn() * rounding;
         }
         if (!is_finite(y_end) || detail::abs_of(y_end) > T(1e250))

@@ -36,6 +36,10 @@ inline const T crossing_time = T(8) * unit_roundoff<T>;
 /// [hold-time] the shortest slab the hold search bisects, relative to max(|t|, 1).
 template <class T>
 inline const T hold_time = T(64) * unit_roundoff<T>;
+/// [widened] delta * i0 of a widened segment (engine/widen.hpp): one product of two values each
+/// within a few ulps (the intercepts' own margins are in delta).
+template <class T>
+inline const T widened = T(16) * unit_roundoff<T>;
 /// [root] a root finder's bracket is resolved when it is this wide relative to |t|.
 template <class T>
 inline const T root_bracket = T(4) * unit_roundoff<T>;
