@@ -156,7 +156,9 @@ private:
         const T t_e = h.found ? h.t : t_w;
         // A crossing located only to the first representable time past the level: the segment
         // runs on its cell widened to cover the overshoot (widen.hpp).
-        const T widened = h.widened ? widened_allowance(part_->resistance(), c, side_, range<T>{std::min(h.reach.lo, dn), std::max(h.reach.hi, up)}, t_e - t_s) : T(0);
+        const T widened = h.widened ? widened_allowance(part_->resistance(), c, side_,
+                                                        range<T>{std::min({h.reach.lo, dn, y_s}), std::max({h.reach.hi, up, y_s})}, t_e - t_s)
+                                    : T(0);
         if (!(widened >= T(0))) throw unlocatable_crossing(side_, h.dir > 0 ? up : dn, t_e, eta);
         T y_end, rounding;
         if constexpr (PiecewiseConstantForcing<F, T>) {
