@@ -408,3 +408,34 @@ TEST_CASE("solution parts: broken parts get a clear error", "[core]") {
     CHECK_THROWS_WITH(S::from_parts(p), SECTAN_CATCH_CONTAINS("max_width = nan"));
     CHECK_THROWS_WITH(sectan::forcing::sampled<double>({}, 1.0), SECTAN_CATCH_CONTAINS("no panels"));
 }
+
+TEST_CASE("widened line: valid on an overshoot beyond the padded cell, refused across a curvature change", "[core]") {
+    // engine/widen.hpp: the line of a cell, moved by the allowance / i0, must keep its inequality
+    // with R wherever the flow went; checked at many points of the covered range.
+    const sectan::signed_power_law r{1.2947471473038412, 0.89029289687207447}; // concave for y > 0
+    const auto c = sectan::detail::make_cell(r, 2e-5, 5e-5, -std::numeric_limits<double>::infinity(), 2.6e-4);
+    const double pad = c.pad_hi, dt = 0.01;
+    for (const double over : {0.5, 1.0, 3.0}) {
+        const sectan::range<double> reach{c.lo, c.padded_hi() + over * pad};
+        for (const auto side : {sectan::bound::lower, sectan::bound::upper}) {
+            const double a = sectan::detail::widened_allowance(r, c, side, reach, dt);
+            REQUIRE(a >= 0.0);
+            const double delta = a / sectan::detail::decay_and_integral(c.slope, dt).i0;
+            int violations = 0;
+            for (int i = 0; i <= 1000; ++i) {
+                const double y = reach.lo + (reach.hi + a - reach.lo) * i / 1000.0;
+                const double line = c.slope * y + c.intercept(side), ry = r.value(y);
+                violations += side == sectan::bound::lower ? line + delta < ry : line - delta > ry;
+            }
+            INFO("overshoot " << over << " pad, side " << (side == sectan::bound::lower ? "lower" : "upper") << ", delta " << delta);
+            CHECK(violations == 0);
+        }
+    }
+    // Inside the padded cell nothing is added.
+    CHECK(sectan::detail::widened_allowance(r, c, sectan::bound::lower, {c.lo, c.padded_hi()}, dt) == 0.0);
+    // An overshoot below a cell just above the split point 0 reaches the other curvature (mixed
+    // on the extension): refused (NaN), the engine then keeps its old refusal.
+    const auto z = sectan::detail::make_cell(r, 1e-14, 5e-5, -std::numeric_limits<double>::infinity(), 2.6e-4);
+    REQUIRE(z.padded_lo() > 0.0);
+    CHECK(std::isnan(sectan::detail::widened_allowance(r, z, sectan::bound::upper, {-1e-15, z.hi}, dt)));
+}
