@@ -16,8 +16,8 @@
 // When the bound moves more than eta/4 within one rounding unit of t (tiny paddings near y = 0,
 // large |t|), no representable time puts it within eta/4 of the level. The search then ends the
 // segment at the first representable time past the level and reports the enclosure of the last
-// slab (`widened`): the tracker widens the segment's line to a cell padded far enough to cover
-// it (engine/widen.hpp), so the bound switches late but stays a bound.
+// slab (`widened`): the tracker shifts the segment's line outward by what R's curvature allows
+// beyond the padded cell (engine/widen.hpp), so the bound switches late but stays a bound.
 #pragma once
 
 #include <sectan/engine/bisection.hpp>

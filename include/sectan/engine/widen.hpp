@@ -26,7 +26,8 @@ namespace sectan::detail {
 /// How far the line of `side` in cell c can violate its inequality with R on [p, q] (<= 0: it
 /// holds there); infinite where R's curvature on [p, q] is mixed. g = R - a y is convex or concave
 /// there, so it lies on the right side of its chord and of its tangent at p (the bound make_cell
-/// uses for a tangent point), and an affine bound's extremes lie at the ends.
+/// uses for a tangent point), and an affine bound's extremes lie at the ends. A few ulps of error
+/// in R'(p) move the tangent's far end by far less than the margin's |R(q)| term.
 template <class T, class R>
 [[nodiscard]] T excess(const R& r, const cell<T>& c, bound side, T p, T q) {
     using std::abs;
