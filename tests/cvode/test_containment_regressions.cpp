@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -100,6 +101,19 @@ TEST_CASE("regression: crossings the bound passes in less than one rounding unit
         CHECK(v.result == containment::status::ok);
         CHECK(v.checks == p.times.size());
     }
+}
+
+TEST_CASE("regression: a convex signed power law driven through zero by a sinusoid at width_tol 2.4e-6",
+          "[cvode][property][regression]") {
+    // The issue-15 family (d = 4.81, l = 2.249, amplitude 1-5): 17 of 324 sinusoids of a scan
+    // (amplitude 1..5, omega 0.3..4.37, phase 0, 0.9, 1.8) were refused before the widened
+    // crossings, e.g. these three ("cannot locate the time the lower bound crosses y = -6.1e-15
+    // near t = 9.36", "... upper bound crosses y = -8.4e-4 near t = 8.42").
+    sectan::options o;
+    o.width_tol = 2.4e-6;
+    for (const auto& [w, ph] : {std::pair{4.37, 0.9}, std::pair{4.37, 1.8}, std::pair{4.0, 1.8}})
+        require_contained(sectan::signed_power_law{4.81, 2.249}, sectan::forcing::sinusoid<double>{5.0, w, ph}, 0.0, 0.0,
+                          grid(0.0, 10.0, 201), o);
 }
 
 // Reduced from campaign failures (seed 20261214). Each is a valid problem on which the engine
