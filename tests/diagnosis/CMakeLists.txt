@@ -10,6 +10,7 @@ sectan_add_test(test_diagnosis_decimate SOURCES test_decimate.cpp LIBRARIES sect
 sectan_add_test(test_diagnosis_output SOURCES test_output.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_derive SOURCES test_derive.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_model_out SOURCES test_model_out.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
+sectan_add_test(test_diagnosis_select SOURCES test_select.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_blind SOURCES test_blind.cpp LIBRARIES sectan::diagnosis
     LABELS diagnosis blind TIMEOUT 1200)
 set_tests_properties(test_diagnosis_blind PROPERTIES

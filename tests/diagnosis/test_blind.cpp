@@ -21,7 +21,7 @@ using namespace sectan::diagnosis;
 namespace {
 
 struct blind_case {
-    std::string kind; // single | null | pair | outside
+    std::string kind; // single | null | pair | triple | outside
     std::vector<truth_effect> effects;
 };
 
@@ -50,6 +50,10 @@ std::vector<blind_case> cases() {
     c.push_back({"outside", {{"hump", {{"amplitude", 8e4}, {"speed", 9.0}, {"width", 0.3}}}}});
     c.push_back({"outside", {{"periodic_force", {{"amplitude", 6e4}, {"period", 240}}}}});
     c.push_back({"outside", {{"run_resistance", {{"spread", 0.08}}}}});
+    // Three-term truths (the structure search, pipeline/select.hpp): each term large alone;
+    // appended, so the earlier cases keep their seeds (1000 + index).
+    c.push_back({"triple", {{"linear_damping", {{"c1", 15000}}}, {"wind_drag", {{"k", 300}}}, {"engine_lag", {{"tau", 20}}}}});
+    c.push_back({"triple", {{"sensor_bias", {{"b", 0.25}}}, {"constant_resistance", {{"r0", 8e4}}}, {"time_delay", {{"tau", 12}}}}});
     return c;
 }
 
@@ -164,7 +168,7 @@ TEST_CASE("blind suite: withheld effects, scored against the targets") {
 
     // Summary against the targets.
     std::size_t eligible = 0, eligible_right = 0, strict = 0, nulls = 0, nulls_right = 0, outs = 0, outs_right = 0,
-                right = 0, shrink_ok = 0, params_ok = 0, pairs = 0, pairs_right = 0;
+                right = 0, shrink_ok = 0, params_ok = 0, pairs = 0, pairs_right = 0, triples = 0, triples_right = 0;
     double total_seconds = 0;
     for (const auto& sc : scores) {
         total_seconds += sc.seconds;
@@ -176,7 +180,8 @@ TEST_CASE("blind suite: withheld effects, scored against the targets") {
         if (sc.kind == "null") { ++nulls; nulls_right += sc.right; }
         if (sc.kind == "outside") { ++outs; outs_right += sc.right; }
         if (sc.kind == "pair") { ++pairs; pairs_right += sc.right; }
-        if ((sc.kind == "single" || sc.kind == "pair") && sc.right) {
+        if (sc.kind == "triple") { ++triples; triples_right += sc.right; }
+        if ((sc.kind == "single" || sc.kind == "pair" || sc.kind == "triple") && sc.right) {
             ++right;
             shrink_ok += sc.shrink >= 0.8;
             params_ok += sc.params_ok;
@@ -193,8 +198,9 @@ TEST_CASE("blind suite: withheld effects, scored against the targets") {
         std::snprintf(b, sizeof b, "%.1f", sc.gap_sigma);
         out << b << " | " << sc.verdict << " | " << (sc.right ? (sc.ambiguous ? "yes (ambiguous)" : "yes") : "**no**") << " | ";
         std::snprintf(b, sizeof b, "%.3f", sc.shrink);
-        out << (sc.kind == "single" || sc.kind == "pair" ? b : "-") << " | " << (sc.params.empty() ? "-" : sc.params) << " | "
-            << (sc.right && (sc.kind == "single" || sc.kind == "pair") ? (sc.params_ok ? "yes" : "**no**") : "-") << " | ";
+        const bool scored = sc.kind == "single" || sc.kind == "pair" || sc.kind == "triple";
+        out << (scored ? b : "-") << " | " << (sc.params.empty() ? "-" : sc.params) << " | "
+            << (sc.right && scored ? (sc.params_ok ? "yes" : "**no**") : "-") << " | ";
         if (sc.recall >= 0) std::snprintf(b, sizeof b, "%.2f", sc.recall); else std::snprintf(b, sizeof b, "-");
         out << b << " | ";
         if (sc.precision >= 0) std::snprintf(b, sizeof b, "%.2f", sc.precision); else std::snprintf(b, sizeof b, "-");
@@ -212,6 +218,8 @@ TEST_CASE("blind suite: withheld effects, scored against the targets") {
     out << b;
     std::snprintf(b, sizeof b, "- two-effect cases: %zu/%zu right (scored, no target in the issue)\n", pairs_right, pairs);
     out << b;
+    std::snprintf(b, sizeof b, "- three-effect cases: %zu/%zu right, all three terms (target: all)\n", triples_right, triples);
+    out << b;
     std::snprintf(b, sizeof b, "- right verdicts with held-out shrink >= 0.8: %zu/%zu\n", shrink_ok, right);
     out << b;
     std::snprintf(b, sizeof b, "- right verdicts with parameters within 10%% or 2 stderr: %zu/%zu\n", params_ok, right);
@@ -225,6 +233,8 @@ TEST_CASE("blind suite: withheld effects, scored against the targets") {
     CHECK(eligible >= 11); // the large magnitude of every effect departs by more than 5 sigma
     CHECK(nulls_right == nulls);
     CHECK(outs_right == outs);
+    CHECK(triples >= 2);
+    CHECK(triples_right == triples); // every term of a three-term truth recovered
     CHECK(shrink_ok == right);
     CHECK(params_ok == right);
 }

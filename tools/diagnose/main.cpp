@@ -47,6 +47,11 @@ int main(int argc, char** argv) {
     std::string model_out;
     app.add_option("--model-out", model_out,
                    "recalibrated model to write (JSON schema sectan.surge_model/1: nominal plus the verdict's effects)");
+    std::size_t max_terms = 3; // structure search (pipeline/select.hpp)
+    app.add_option("--max-terms", max_terms,
+                   "structure search: models of up to this many terms (forward selection with a backward check, "
+                   "one-standard-error rule; 1: singles only, 2: singles and pairs)")
+        ->check(CLI::Range(std::size_t(1), std::size_t(8)));
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -75,6 +80,7 @@ int main(int argc, char** argv) {
         }
         opt.jobs = jobs;
         opt.keep_outliers = keep_outliers;
+        opt.max_terms = max_terms;
         const auto model = dg::read_model(model_path);
         const auto data = columns(dg::read_trial_csv(data_path));
         (void)dg::term_channels(data, terms); // unknown --channels fail before any work

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <sectan/diagnosis/fit/evaluate.hpp>
+#include <sectan/diagnosis/fit/holdout.hpp>
 #include <sectan/diagnosis/fit/residual.hpp>
 #include <sectan/diagnosis/fit/scale.hpp>
 #include <sectan/diagnosis/fit/start.hpp>
@@ -19,11 +20,13 @@
 #include <sectan/diagnosis/model/envelope.hpp>
 #include <sectan/diagnosis/pipeline/options.hpp>
 #include <sectan/diagnosis/pipeline/parallel.hpp>
+#include <sectan/diagnosis/pipeline/select.hpp>
 #include <sectan/diagnosis/pipeline/verdict.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <utility>
@@ -56,12 +59,17 @@ struct diagnosis {
     std::vector<std::string> noise_from;
     start_band band;   ///< each run's start band (from the first-stage noise)
     scale_check scale; ///< is the data on the model's scale (fit/scale.hpp)
+    structure_path structure; ///< the structure search's path and chosen model (pipeline/select.hpp)
 };
 
 /// The verdict on d's spans and ranked candidates.
 [[nodiscard]] inline diagnosis_verdict decide_verdict(const diagnosis& d, const diagnose_options& opt = {},
                                                       std::string_view residual_where = "") {
-    return decide_verdict(d.spans, d.candidates, d.noise, opt, residual_where);
+    std::size_t preferred = d.candidates.size(); // the structure search's chosen model
+    if (const auto* s = d.structure.chosen_step())
+        for (std::size_t j = 0; j < d.candidates.size(); ++j)
+            if (d.candidates[j].spec.ids() == s->model.spec.ids()) preferred = j;
+    return decide_verdict(d.spans, d.candidates, d.noise, opt, residual_where, preferred);
 }
 
 namespace detail {
@@ -269,9 +277,58 @@ inline std::string pair_rejection(const candidate_result& c, const candidate_res
     return {};
 }
 
-/// Steps 1-3: nominal step, singles, then pairs, ranked best first; no verdict yet.
+/// The structure search (pipeline/select.hpp) on the singles and pairs in `results` and
+/// d.rejected_pairs, scored as the final ranking is (on `holdout` when given); its admissible
+/// models of three or more terms join `results` with their leave-one-run-out scores.
+inline void structure_search(diagnosis& d, const nominal_model& m, const trial_data& data,
+                             const std::vector<effect_ptr>& usable, const diagnose_options& opt,
+                             candidate_runner& runner, const trial_data* holdout,
+                             std::vector<candidate_result>& results) {
+    std::optional<holdout_summary> hs;
+    if (holdout) hs = holdout_nominal(m, *holdout, d.noise, opt.start_sigmas);
+    auto scored = [&](candidate_result c) {
+        score_gap(c, d);
+        if (hs) (void)score_on_holdout(c, m, *holdout, *hs);
+        return c;
+    };
+    std::vector<candidate_result> known, loro; // loro: the new fits as the leave-one-run-out ranking has them
+    for (const auto& c : results) known.push_back(scored(c));
+    for (const auto& r : d.rejected_pairs) known.push_back(scored(r.result));
+    std::vector<double> weights;
+    for (const auto& r : (holdout ? *holdout : data).runs) weights.push_back(double(r.t.size()));
+    const bool pairs = opt.pairs && opt.max_terms >= 2;
+    d.structure = search_structure(
+        known, usable, opt, weights,
+        [&](const candidate_result& c, const candidate_result& single) { return pair_rejection(c, single, opt); },
+        [&](const candidate_result& c) {
+            return pairs && !d.spans.empty() && (c.shrink < opt.pair_trigger_shrink || c.residual_spans > 0);
+        },
+        [&](const std::vector<candidate_spec>& specs, const std::vector<std::vector<double>>& warm) {
+            auto out = runner.run(d, specs, warm);
+            for (auto& c : out) {
+                score_gap(c, d);
+                loro.push_back(c);
+                c = scored(std::move(c));
+            }
+            return out;
+        });
+    runner.skip(d.structure.max_fits - std::min(d.structure.max_fits, d.structure.fits));
+    for (const auto& s : d.structure.steps) {
+        if (!s.admissible || s.model.spec.size() < 3) continue;
+        for (const auto& c : loro)
+            if (c.spec.ids() == s.model.spec.ids()) {
+                results.push_back(c);
+                break;
+            }
+    }
+    std::sort(results.begin(), results.end(), better);
+}
+
+/// Steps 1-3: nominal step, singles, then pairs and the structure search (pipeline/select.hpp,
+/// scored on `holdout` when given), ranked best first; no verdict yet.
 [[nodiscard]] inline diagnosis rank_candidates(const nominal_model& m, const trial_data& data,
-                                               const effect_registry& registry, const diagnose_options& opt) {
+                                               const effect_registry& registry, const diagnose_options& opt,
+                                               const trial_data* holdout = nullptr) {
     diagnosis d;
     d.model = m;
     d.source = data.source;
@@ -282,7 +339,10 @@ inline std::string pair_rejection(const candidate_result& c, const candidate_res
     d.scale = check_scale(m, data, opt.scale_factor);
     nominal_step(d, m, data, opt);
 
-    candidate_runner runner(m, data, opt, usable.size() + (opt.pairs ? max_pairs(usable.size(), opt.pair_anchors) : 0));
+    const bool pairs = opt.pairs && opt.max_terms >= 2;
+    candidate_runner runner(m, data, opt, usable.size() + (pairs ? max_pairs(usable.size(), opt.pair_anchors) +
+                                                                       max_structure_fits(usable.size(), opt.max_terms)
+                                                                 : 0));
     std::vector<candidate_spec> singles;
     for (const auto& e : usable) singles.push_back({{e}});
     auto results = runner.run(d, singles, {});
@@ -295,7 +355,7 @@ inline std::string pair_rejection(const candidate_result& c, const candidate_res
         refine_noise(d, results.front());
     for (auto& c : results) score_gap(c, d);
 
-    if (opt.pairs && !results.empty() && !d.spans.empty() &&
+    if (pairs && !results.empty() && !d.spans.empty() &&
         (results.front().shrink < opt.pair_trigger_shrink || results.front().residual_spans > 0)) {
         const auto [pairs, warm] = pair_specs(results, usable, opt.pair_anchors);
         runner.skip(max_pairs(usable.size(), opt.pair_anchors) - pairs.size());
@@ -316,6 +376,7 @@ inline std::string pair_rejection(const candidate_result& c, const candidate_res
         for (auto& c : results) score_gap(c, d);
         for (auto& r : d.rejected_pairs) score_gap(r.result, d);
     }
+    structure_search(d, m, data, usable, opt, runner, holdout, results);
     runner.finish();
     double best_bic = d.nominal.bic;
     for (const auto& c : results)

@@ -33,6 +33,7 @@ struct diagnose_options {
     ambiguity_options ambiguity;      ///< the force-history rule (run_diagnosis only)
     double start_sigmas = 3;          ///< each run's start held within this many noise sigmas of the measured start
     double scale_factor = 1.5;        ///< warn when speeds/accelerations are off the model's scale by more
+    std::size_t max_terms = 3;        ///< structure search (pipeline/select.hpp): models of up to this many terms; 1: no pairs
 };
 
 /// Settings of run_diagnosis(): the above plus what to try and where to validate.

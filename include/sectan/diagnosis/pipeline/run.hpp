@@ -74,7 +74,7 @@ inline holdout_summary holdout_step(diagnosis& d, const nominal_model& m, const 
         holdout = screen_trials(*o.holdout, o.keep_outliers, found);
         check_admissible(*holdout);
     }
-    auto d = detail::rank_candidates(m, used, o.registry, o);
+    auto d = detail::rank_candidates(m, used, o.registry, o, holdout ? &*holdout : nullptr);
     std::optional<holdout_summary> hs;
     if (holdout) hs = detail::holdout_step(d, m, *holdout, o.start_sigmas);
     auto amb = find_ambiguity(d.candidates, m, used, o.ambiguity);

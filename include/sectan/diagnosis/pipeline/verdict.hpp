@@ -65,11 +65,13 @@ namespace detail {
 } // namespace detail
 
 /// The verdict on `ranked` (best first) given the nominal spans; `residual_where` names where the
-/// residual spans were counted when that is not obvious (" (on the data file)").
+/// residual spans were counted when that is not obvious (" (on the data file)"); `preferred`
+/// (an index in `ranked`: the structure search's chosen model) is used when usable and unflagged.
 [[nodiscard]] inline diagnosis_verdict decide_verdict(const std::vector<gap_span>& spans,
                                                       const std::vector<candidate_result>& ranked,
                                                       const noise_estimate& noise, const diagnose_options& opt = {},
-                                                      std::string_view residual_where = "") {
+                                                      std::string_view residual_where = "",
+                                                      std::size_t preferred = std::size_t(-1)) {
     diagnosis_verdict v;
     if (spans.empty()) {
         v.status = verdict_status::none;
@@ -91,6 +93,7 @@ namespace detail {
     for (; b < ranked.size() && ranked[b].usable && ranked[b].flagged(); ++b)
         passed += (passed.empty() ? "" : ", ") + detail::flagged_words(ranked[b]);
     if (!passed.empty()) passed = "; not used (a parameter at its bound or with a degenerate covariance): " + passed;
+    if (preferred < ranked.size() && ranked[preferred].usable && !ranked[preferred].flagged()) b = preferred;
     if (b == ranked.size() || !ranked[b].usable) {
         v.status = verdict_status::unexplained;
         v.reason = "every fitted candidate has a parameter at its bound or with a degenerate covariance" + passed;

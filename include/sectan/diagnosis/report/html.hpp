@@ -12,6 +12,7 @@
 #include <sectan/diagnosis/fit/ambiguity.hpp>
 #include <sectan/diagnosis/pipeline/run.hpp>
 #include <sectan/diagnosis/report/gnuplot.hpp>
+#include <sectan/diagnosis/report/structure.hpp>
 #include <sectan/diagnosis/report/output.hpp>
 #include <sectan/diagnosis/report/units.hpp>
 
@@ -478,6 +479,7 @@ inline std::string verdict_words(const diagnosis_result& r, const html_options& 
         h << "<td class='l'>" << w << "</td></tr>\n";
     }
     h << "</table>\n";
+    h << structure_section_html(d.structure);
     if (!r.refits.empty()) {
         const auto& c = d.candidates[d.verdict.candidate];
         const auto keys = c.spec.keys();

@@ -4,6 +4,7 @@
 
 #include <sectan/diagnosis/pipeline/run.hpp>
 #include <sectan/diagnosis/report/output.hpp>
+#include <sectan/diagnosis/report/structure.hpp>
 #include <sectan/error.hpp>
 
 #include <nlohmann/json.hpp>
@@ -107,6 +108,7 @@ inline nlohmann::json candidate_json(const candidate_result& c) {
     j["verdict"] = {{"status", to_string(v.status)}, {"effects", v.effects}, {"params", v.params},
                     {"shrink", number(v.shrink)}, {"ambiguous_with", v.ambiguous_with}, {"residual_spans", v.residual_spans},
                     {"reason", v.reason}, {"candidate", v.candidate}};
+    j["structure_path"] = structure_json(d.structure, opt);
     return j;
 }
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <sectan/diagnosis/pipeline/run.hpp>
+#include <sectan/diagnosis/report/structure.hpp>
 
 #include <cstdio>
 #include <ostream>
@@ -75,6 +76,7 @@ inline void print_summary(const diagnosis& d, std::ostream& out) {
     }
     for (const auto& s : d.skipped) out << "  skipped " << s.id << ": " << s.reason << '\n';
     if (!d.rejected_pairs.empty()) out << "  " << d.rejected_pairs.size() << " pairs tried and not reported (see report)\n";
+    print_structure(d.structure, out);
 }
 
 /// The summary of a run_diagnosis() result: the above, then where the held-out metrics come from
