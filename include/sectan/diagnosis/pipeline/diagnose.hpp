@@ -279,7 +279,7 @@ inline std::string pair_rejection(const candidate_result& c, const candidate_res
 
 /// The structure search (pipeline/select.hpp) on the singles and pairs in `results` and
 /// d.rejected_pairs, scored as the final ranking is (on `holdout` when given); its admissible
-/// models of three or more terms join `results` with their leave-one-run-out scores.
+/// steps not yet ranked join `results` with their leave-one-run-out scores.
 inline void structure_search(diagnosis& d, const nominal_model& m, const trial_data& data,
                              const std::vector<effect_ptr>& usable, const diagnose_options& opt,
                              candidate_runner& runner, const trial_data* holdout,
@@ -313,13 +313,19 @@ inline void structure_search(diagnosis& d, const nominal_model& m, const trial_d
             return out;
         });
     runner.skip(d.structure.max_fits - std::min(d.structure.max_fits, d.structure.fits));
+    // Every admissible step is in the ranking (the verdict may rest on it): a new fit, or a pair
+    // the pair rule rejected on leave-one-run-out that passes it on the holdout file.
     for (const auto& s : d.structure.steps) {
-        if (!s.admissible || s.model.spec.size() < 3) continue;
-        for (const auto& c : loro)
-            if (c.spec.ids() == s.model.spec.ids()) {
-                results.push_back(c);
-                break;
-            }
+        const auto ids = s.model.spec.ids();
+        auto same = [&](const candidate_result& c) { return c.spec.ids() == ids; };
+        if (!s.admissible || std::any_of(results.begin(), results.end(), same)) continue;
+        if (const auto it = std::find_if(loro.begin(), loro.end(), same); it != loro.end()) results.push_back(*it);
+        else if (const auto r = std::find_if(d.rejected_pairs.begin(), d.rejected_pairs.end(),
+                                             [&](const rejected_pair& x) { return same(x.result); });
+                 r != d.rejected_pairs.end()) {
+            results.push_back(r->result);
+            d.rejected_pairs.erase(r);
+        }
     }
     std::sort(results.begin(), results.end(), better);
 }

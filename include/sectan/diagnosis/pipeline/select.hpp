@@ -152,6 +152,11 @@ search_structure(const std::vector<candidate_result>& known, const std::vector<e
     auto lower = [](const candidate_result& a, const candidate_result& b) {
         return a.usable && (!b.usable || a.heldout_rms < b.heldout_rms);
     };
+    auto step_of = [](const candidate_result& c) {
+        structure_step s;
+        s.model = c;
+        return s;
+    };
     std::map<std::string, candidate_result> cache;
     const candidate_result* best[2] = {nullptr, nullptr};
     for (const auto& c : known) {
@@ -163,8 +168,8 @@ search_structure(const std::vector<candidate_result>& known, const std::vector<e
         path.chosen = 0;
         return path;
     }
-    path.steps.push_back({*best[0]});
-    if (opt.max_terms >= 2 && best[1] && extend(*best[0])) path.steps.push_back({*best[1]});
+    path.steps.push_back(step_of(*best[0]));
+    if (opt.max_terms >= 2 && best[1] && extend(*best[0])) path.steps.push_back(step_of(*best[1]));
     // Forward steps m >= 3, each with its backward check.
     while (path.steps.size() >= 2 && path.steps.size() < opt.max_terms && extend(path.steps.back().model)) {
         const auto& prev = path.steps.back().model;
@@ -226,7 +231,7 @@ search_structure(const std::vector<candidate_result>& known, const std::vector<e
                 last.backward = true;
             }
         }
-        path.steps.push_back({step});
+        path.steps.push_back(step_of(step));
     }
     // Guards, then the one-standard-error rule among the admissible steps.
     const candidate_result* reference = nullptr;

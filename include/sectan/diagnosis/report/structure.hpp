@@ -17,11 +17,6 @@
 namespace sectan::diagnosis {
 
 namespace detail {
-inline std::string joined_ids(const candidate_result& c) {
-    std::string s;
-    for (const auto& e : c.spec.ids()) s += (s.empty() ? "" : "+") + e;
-    return s;
-}
 inline nlohmann::json finite_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 } // namespace detail
 
@@ -64,7 +59,7 @@ inline void print_structure(const structure_path& p, std::ostream& out) {
     for (std::size_t i = 0; i < p.steps.size(); ++i) {
         const auto& s = p.steps[i];
         std::snprintf(buf, sizeof buf, "  %zu %-44s %10.4g +- %-9.2g %12.1f  %s%s\n", i + 1,
-                      detail::joined_ids(s.model).c_str(), s.model.heldout_rms, s.heldout_se, s.model.bic,
+                      detail::spec_key(s.model.spec).c_str(), s.model.heldout_rms, s.heldout_se, s.model.bic,
                       s.chosen ? "chosen" : s.admissible ? "admissible" : ("not admissible: " + s.rejection).c_str(),
                       s.backward ? " (backward check)" : "");
         out << buf;
@@ -78,12 +73,9 @@ inline void print_structure(const structure_path& p, std::ostream& out) {
     for (std::size_t i = 0; i < p.steps.size(); ++i) {
         const auto& s = p.steps[i];
         b << i + 1 << ' ' << s.model.heldout_rms << ' ' << s.heldout_se << ' ' << (s.admissible ? 1 : 0) << ' '
-          << (s.chosen ? 1 : 0) << ' ' << detail::joined_ids(s.model) << '\n'; // ids have no blanks
+          << (s.chosen ? 1 : 0) << ' ' << detail::spec_key(s.model.spec) << '\n'; // ids have no blanks
     }
-    gnuplot_figure f;
-    f.width = 1000;
-    f.height = 380;
-    f.data["path.dat"] = b.str();
+    gnuplot_figure f{.width = 1000, .height = 380, .script = {}, .data = {{"path.dat", b.str()}}};
     std::ostringstream s;
     s.precision(8);
     s << "set grid lc rgb '#dddddd'\nset key top right font ',10'\n";
