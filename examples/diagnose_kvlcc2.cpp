@@ -114,9 +114,10 @@ dg::trial_data decimated(dg::trial_data d, unsigned n) {
 }
 
 /// The documented result of the default mode (docs/kvlcc2.md): shrink, then key, value, stderr.
-constexpr double pinned_shrink = 0.955;
-const std::tuple<std::string, double, double> pinned_params[] = {{"force:delta^2.k", -18.20, 0.29},
-                                                                 {"force:v*r.k", 7112, 22}};
+const std::vector<std::string> pinned_effects = {"force:v^2*speed^2", "force:delta^2"};
+constexpr double pinned_shrink = 0.970;
+const std::tuple<std::string, double, double> pinned_params[] = {{"force:delta^2.k", -69.89, 0.093},
+                                                                 {"force:v^2*speed^2.k", -1401.6, 2.64}};
 
 std::string default_data_dir() {
     if (const char* e = std::getenv("SECTAN_DATA_DIR"); e && *e) return std::string(e) + "/kvlcc2-hsva";
@@ -239,8 +240,7 @@ int main(int argc, char** argv) {
             if (!as_given && decimate == 1) {
                 const auto& v = d.verdict;
                 expect(v.status == dg::verdict_status::explained, "verdict explained, got '" + to_string(v.status) + "'");
-                expect(v.effects == std::vector<std::string>{"force:delta^2", "force:v*r"},
-                       "verdict effects force:delta^2 + force:v*r");
+                expect(v.effects == pinned_effects, "verdict effects " + pinned_effects[0] + " + " + pinned_effects[1]);
                 expect(std::abs(v.shrink - pinned_shrink) <= 0.02,
                        sectan::message("held-out shrink ", v.shrink, " within 0.02 of ", pinned_shrink));
                 for (const auto& [key, value, se] : pinned_params) {

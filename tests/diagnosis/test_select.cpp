@@ -3,10 +3,13 @@
 // and the fit bound. The fitter is a table (no Ceres fit), so every number is known.
 #include "diagnosis_catch.hpp"
 
+#include <sectan/diagnosis/pipeline/diagnose.hpp>
 #include <sectan/diagnosis/pipeline/select.hpp>
+#include <sectan/diagnosis/testing/synth.hpp>
 
 #include <cmath>
 #include <map>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -161,4 +164,35 @@ TEST_CASE("structure search: guards decide what may be chosen; a noise-level mod
         CHECK(path.steps.size() == 1);
         CHECK(path.chosen == 0);
     }
+}
+
+TEST_CASE("structure search in diagnose(): within its bound, progress monotone with a fixed total") {
+    synth_config cfg;
+    cfg.runs = 4;
+    cfg.samples = 1500;
+    cfg.seed = 77;
+    cfg.effects = {{"resistance_scale", {{"s", 0.15}}}, {"wind_drag", {{"k", 300}}}, {"engine_lag", {{"tau", 20}}}};
+    const auto s = synthesize(cfg);
+    diagnose_options o;
+    o.jobs = 2;
+    std::vector<std::pair<std::size_t, std::size_t>> ticks;
+    std::mutex m;
+    o.progress = [&](std::size_t done, std::size_t total) {
+        std::lock_guard lock(m);
+        ticks.emplace_back(done, total);
+    };
+    const auto d = diagnose(cfg.ship, s.data, catalogue(), o);
+    REQUIRE(!ticks.empty());
+    for (std::size_t i = 1; i < ticks.size(); ++i) {
+        CHECK(ticks[i].second == ticks[0].second);
+        CHECK(ticks[i].first >= ticks[i - 1].first);
+    }
+    CHECK(ticks.back().first == ticks.back().second);
+    REQUIRE(d.structure.steps.size() == 3); // the pair leaves spans: the path reaches three terms
+    CHECK(d.structure.fits > 0);
+    CHECK(d.structure.fits <= d.structure.max_fits);
+    const auto* c = d.structure.chosen_step();
+    REQUIRE(c != nullptr);
+    // The verdict rests on the chosen step.
+    CHECK(d.verdict.effects == c->model.spec.ids());
 }
