@@ -41,7 +41,7 @@ if(TARGET sectan-diagnose AND TARGET sectan-synth)
         "verdict: explained by engine_lag.*structure path \\(held-out RMS.*  1 engine_lag +[0-9.e-]+ \\+- [0-9.e-]+ +[-0-9.]+  chosen"
         ${_diag} --data ${_w}/lag.csv --model ${_w}/model.json --out ${_w}/lag_path.json --jobs 2 --max-terms 3)
     set_tests_properties(diagnosis_cli_structure_path PROPERTIES DEPENDS diagnosis_cli_synth)
-    diagnosis_cli(diagnosis_cli_max_terms_range 105 "--max-terms: Value 0 not in range 1 to 8" ${_diag}
+    diagnosis_cli(diagnosis_cli_max_terms_range 1 "sectan-diagnose: error: --max-terms 0: must be 1 to 8" ${_diag}
         --data ${_w}/lag.csv --model ${_w}/model.json --out ${_w}/x.json --max-terms 0)
     diagnosis_cli(diagnosis_cli_empty 1 "error: .*empty.csv:1:1: empty file" ${_diag} --data ${_data}/empty.csv
         --model ${_data}/model.json --out ${_w}/x.json)

@@ -52,10 +52,12 @@ std::vector<blind_case> cases() {
     c.push_back({"outside", {{"run_resistance", {{"spread", 0.08}}}}});
     // Three-term truths (the structure search, pipeline/select.hpp): each term large alone;
     // appended, so the earlier cases keep their seeds (1000 + index).
-    // Neither linear_damping nor sensor_bias: at l = 2 one is exactly the other plus a thrust offset (docs/diagnosis.md),
-    // and linear_damping + wind_drag + engine_lag came out as sensor_bias + the two (and sensor_bias +
-    // constant_resistance + time_delay as linear_damping + the two).
-    c.push_back({"triple", {{"resistance_scale", {{"s", 0.15}}}, {"wind_drag", {{"k", 300}}}, {"engine_lag", {{"tau", 20}}}}});
+    // Neither linear_damping nor sensor_bias (at l = 2 one is exactly the other plus a thrust
+    // offset, docs/diagnosis.md) nor resistance_scale with thrust_scale absent: linear_damping +
+    // wind_drag + engine_lag came out as sensor_bias + the two, sensor_bias + constant_resistance +
+    // time_delay as linear_damping + the two, resistance_scale + wind_drag + engine_lag as
+    // thrust_scale + the two (equal at steady state: d (1 + s) u^2 = T against d u^2 = eta T).
+    c.push_back({"triple", {{"added_mass", {{"k", 0.4}}}, {"wind_drag", {{"k", 300}}}, {"constant_resistance", {{"r0", 8e4}}}}});
     c.push_back({"triple", {{"current", {{"c", 0.3}}}, {"constant_resistance", {{"r0", 8e4}}}, {"time_delay", {{"tau", 12}}}}});
     return c;
 }

@@ -50,8 +50,7 @@ int main(int argc, char** argv) {
     std::size_t max_terms = 3; // structure search (pipeline/select.hpp)
     app.add_option("--max-terms", max_terms,
                    "structure search: models of up to this many terms (forward selection with a backward check, "
-                   "one-standard-error rule; 1: singles only, 2: singles and pairs)")
-        ->check(CLI::Range(std::size_t(1), std::size_t(8)));
+                   "one-standard-error rule; 1: singles only, 2: singles and pairs; at most 8)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -80,6 +79,8 @@ int main(int argc, char** argv) {
         }
         opt.jobs = jobs;
         opt.keep_outliers = keep_outliers;
+        if (max_terms < 1 || max_terms > 8) // here, not CLI::Range: its message takes two lines
+            throw sectan::input_error(sectan::message("--max-terms ", max_terms, ": must be 1 to 8"));
         opt.max_terms = max_terms;
         const auto model = dg::read_model(model_path);
         const auto data = columns(dg::read_trial_csv(data_path));
