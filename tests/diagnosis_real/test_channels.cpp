@@ -270,7 +270,7 @@ TEST_CASE("HTML report: one figure per run plus the resistance figure, tables, v
     const std::string page = html_report(r, ho);
     std::size_t svgs = 0;
     for (auto p = page.find("<svg"); p != std::string::npos; p = page.find("<svg", p + 1)) ++svgs;
-    CHECK(svgs == data.runs.size() + 1);
+    CHECK(svgs == data.runs.size() + 2); // runs, resistance, structure path
     CHECK(page.find("<table") != std::string::npos);
     CHECK(page.find("Verdict: explained") != std::string::npos);
     CHECK(page.find("force:x^2") != std::string::npos);
