@@ -14,6 +14,7 @@ sectan_add_test(test_diagnosis_bootstrap SOURCES test_bootstrap.cpp LIBRARIES se
     TIMEOUT 900)
 sectan_add_test(test_diagnosis_discrepancy SOURCES test_discrepancy.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_maneuvering SOURCES test_maneuvering.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
+sectan_add_test(test_diagnosis_select SOURCES test_select.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_blind SOURCES test_blind.cpp LIBRARIES sectan::diagnosis
     LABELS diagnosis blind TIMEOUT 1200)
 set_tests_properties(test_diagnosis_blind PROPERTIES
@@ -42,6 +43,13 @@ if(TARGET sectan-diagnose AND TARGET sectan-synth)
     diagnosis_cli(diagnosis_cli_bootstrap 0 "bootstrap \\(whole runs, 20 of 20 resamples refitted, seed 3\\)" ${_diag}
         --data ${_w}/lag.csv --model ${_w}/model.json --out ${_w}/lag_boot.json --jobs 2 --quiet --bootstrap 20 --seed 3)
     set_tests_properties(diagnosis_cli_bootstrap PROPERTIES DEPENDS diagnosis_cli_synth)
+    # The structure search (pipeline/select.hpp): the path in the summary; --max-terms checked.
+    diagnosis_cli(diagnosis_cli_structure_path 0
+        "verdict: explained by engine_lag.*structure path \\(held-out RMS.*  1 engine_lag +[0-9.e-]+ \\+- [0-9.e-]+ +[-0-9.]+  chosen"
+        ${_diag} --data ${_w}/lag.csv --model ${_w}/model.json --out ${_w}/lag_path.json --jobs 2 --max-terms 3)
+    set_tests_properties(diagnosis_cli_structure_path PROPERTIES DEPENDS diagnosis_cli_synth)
+    diagnosis_cli(diagnosis_cli_max_terms_range 1 "sectan-diagnose: error: --max-terms 0: must be 1 to 8" ${_diag}
+        --data ${_w}/lag.csv --model ${_w}/model.json --out ${_w}/x.json --max-terms 0)
     diagnosis_cli(diagnosis_cli_empty 1 "error: .*empty.csv:1:1: empty file" ${_diag} --data ${_data}/empty.csv
         --model ${_data}/model.json --out ${_w}/x.json)
     diagnosis_cli(diagnosis_cli_missing_column 1 "missing_speed.csv:1:1: missing required column 'speed'" ${_diag}

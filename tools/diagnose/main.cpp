@@ -71,6 +71,10 @@ int main(int argc, char** argv) {
     app.add_option("--maneuvering-columns", maneuvering_cols,
                    "columns v,r,delta of the maneuvering / maneuvering4 effects (default v,r,delta)");
     app.add_option("--priors", priors_path, "JSON of parameter priors: {\"key\": {lower, upper, sign, fixed}}");
+    std::size_t max_terms = 3; // structure search (pipeline/select.hpp)
+    app.add_option("--max-terms", max_terms,
+                   "structure search: models of up to this many terms (forward selection with a backward check, "
+                   "one-standard-error rule; 1: singles only, 2: singles and pairs; at most 8)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -109,6 +113,9 @@ int main(int argc, char** argv) {
         opt.discrepancy.enabled = !no_discrepancy;
         opt.discrepancy.speed.segments = discrepancy_segments;
         opt.discrepancy.time.segments = 2 * discrepancy_segments;
+        if (max_terms < 1 || max_terms > 8) // here, not CLI::Range: its message takes two lines
+            throw sectan::input_error(sectan::message("--max-terms ", max_terms, ": must be 1 to 8"));
+        opt.max_terms = max_terms;
         const auto model = dg::read_model(model_path);
         const auto data = columns(dg::read_trial_csv(data_path));
         (void)dg::term_channels(data, terms); // unknown --channels fail before any work

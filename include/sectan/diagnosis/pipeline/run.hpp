@@ -95,7 +95,7 @@ inline std::optional<discrepancy_result> discrepancy_step(const diagnosis& d, co
         check_admissible(*holdout);
     }
     const auto registry = registry_with_priors(o.registry, o.effects, o.priors, used); // unknown keys fail here
-    auto d = detail::rank_candidates(m, used, registry, o);
+    auto d = detail::rank_candidates(m, used, registry, o, holdout ? &*holdout : nullptr);
     std::optional<holdout_summary> hs;
     if (holdout) hs = detail::holdout_step(d, m, *holdout, o.start_sigmas);
     auto amb = find_ambiguity(d.candidates, m, used, o.ambiguity);

@@ -4,6 +4,7 @@
 #include <sectan/diagnosis/pipeline/run.hpp>
 #include <sectan/diagnosis/report/bootstrap.hpp>
 #include <sectan/diagnosis/report/discrepancy.hpp>
+#include <sectan/diagnosis/report/structure.hpp>
 
 #include <cstdio>
 #include <ostream>
@@ -77,6 +78,7 @@ inline void print_summary(const diagnosis& d, std::ostream& out) {
     }
     for (const auto& s : d.skipped) out << "  skipped " << s.id << ": " << s.reason << '\n';
     if (!d.rejected_pairs.empty()) out << "  " << d.rejected_pairs.size() << " pairs tried and not reported (see report)\n";
+    print_structure(d.structure, out);
 }
 
 /// The summary of a run_diagnosis() result: the above, then where the held-out metrics come from
