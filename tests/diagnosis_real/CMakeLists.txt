@@ -50,11 +50,11 @@ if(TARGET sectan-diagnose)
     channel_cli(diagnosis_cli_bad_term 1 "effect id 'force:x\\^0', column 9: exponent 0 outside 1..8" ${_diag}
         --data ${_out}/channel_train.csv --model ${_out}/channel_model.json --out ${_out}/x.json
         --effects force:x^0)
-    # Issue 14: one -999 m/s dropout in a copy of the KVLCC2 data is excluded and reported. The
-    # verdict: with the structure search (pipeline/select.hpp) the three-term model of
-    # docs/kvlcc2.md section 5 (before it: force:v*delta, k = -372.8 N s/m).
+    # Issue 14: one -999 m/s dropout in a copy of the KVLCC2 data is excluded; the verdict stays
+    # the clean data's (docs/kvlcc2.md section 5: force:v*delta, k = -372.8 N s/m; the structure
+    # search's three-term model fails the gap guard against it).
     add_test(NAME diagnosis_real_kvlcc2_dropout COMMAND ${CMAKE_COMMAND} -DDATA=${_kvlcc2} -DWORK=${_out} -DLINE=2001
-        -DDIAG=${_diag} "-DEXPECT=verdict: explained by added_mass force:v\\*r force:v\\*delta .*force:v\\*delta.k=-553\\..*excluded +run Z_10_05 +t +99.950 speed +-999 "
+        -DDIAG=${_diag} "-DEXPECT=verdict: explained by force:v\\*delta force:v\\*delta.k=-372\\..*excluded +run Z_10_05 +t +99.950 speed +-999 "
         -DEDIT=${_root}/tests/diagnosis/edit_csv.cmake -P "${CMAKE_CURRENT_SOURCE_DIR}/dropout_check.cmake")
     set_tests_properties(diagnosis_real_kvlcc2_dropout PROPERTIES LABELS "real-data" TIMEOUT 900
         SKIP_REGULAR_EXPRESSION "SKIPPED:")

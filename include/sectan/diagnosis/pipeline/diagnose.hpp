@@ -265,9 +265,7 @@ inline std::string pair_rejection(const candidate_result& c, const candidate_res
                                   const diagnose_options& opt) {
     if (!c.usable) return "fit failed";
     if (!(c.heldout_gap <= opt.pair_gap_ratio * best_single.heldout_gap))
-        return "held-out gap not " +
-               (opt.pair_gap_ratio == 0.5 ? std::string("halved") : "cut to " + share_words(opt.pair_gap_ratio)) +
-               " relative to the best single effect";
+        return "held-out gap not " + gap_cut_words(opt.pair_gap_ratio) + " relative to the best single effect";
     if (!(c.bic < best_single.bic - opt.pair_delta_bic))
         return "BIC not lower than the best single effect's by the required margin";
     for (std::size_t q = 0; q < c.params.size(); ++q)

@@ -16,9 +16,11 @@
 //
 // Guards (which steps may be chosen): step 1 without plausibility flags; step 2 the pair rule
 // (pair_rejection: held-out gap cut by pair_gap_ratio, BIC margin, every parameter significant);
-// steps m >= 3 the BIC margin against the last admissible smaller step, every parameter beyond
-// pair_param_z standard errors and no plausibility flag. The gap-ratio guard is not applied past
-// pairs: the one-standard-error rule below is the held-out parsimony test there.
+// steps m >= 3 the same rule against the last admissible smaller step (held-out gap cut by
+// pair_gap_ratio, BIC margin, every parameter beyond pair_param_z standard errors) and no
+// plausibility flag. So a model never gets past a smaller one by a test that smaller one had to
+// pass against its own predecessor (a three-term model jumping an inadmissible pair must beat the
+// single as a pair would have had to).
 //
 // Parsimony (one-standard-error rule, Hastie, Tibshirani & Friedman, ESL 7.10): among admissible
 // steps take the one with the lowest held-out RMS, r*, with standard error se*; the chosen model
@@ -28,6 +30,7 @@
 
 #include <sectan/diagnosis/fit/evaluate.hpp>
 #include <sectan/diagnosis/pipeline/options.hpp>
+#include <sectan/diagnosis/pipeline/verdict.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -89,6 +92,9 @@ struct structure_path {
                                                      const diagnose_options& opt) {
     if (!c.usable) return "fit failed";
     if (c.flagged()) return "a parameter at its bound or with a degenerate covariance";
+    if (!(c.heldout_gap <= opt.pair_gap_ratio * previous.heldout_gap))
+        return sectan::message("held-out gap not ", gap_cut_words(opt.pair_gap_ratio), " relative to the ",
+                               previous.spec.size(), "-term model");
     if (!(c.bic < previous.bic - opt.pair_delta_bic))
         return sectan::message("BIC not lower than the ", previous.spec.size(), "-term model's by the required margin");
     for (std::size_t q = 0; q < c.params.size(); ++q)

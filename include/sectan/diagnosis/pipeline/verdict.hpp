@@ -54,6 +54,11 @@ namespace detail {
     return f == 0.5 ? std::string("half") : sectan::message(100 * f, "%");
 }
 
+/// The gap guard's verb: "halved" (at the default 0.5), else "cut to 60%".
+[[nodiscard]] inline std::string gap_cut_words(double ratio) {
+    return ratio == 0.5 ? std::string("halved") : "cut to " + share_words(ratio);
+}
+
 /// "added_mass (added_mass.k at_bound)" for the reason.
 [[nodiscard]] inline std::string flagged_words(const candidate_result& c) {
     std::string ids, why;
