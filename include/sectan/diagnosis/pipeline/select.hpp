@@ -93,7 +93,7 @@ struct structure_path {
     if (!c.usable) return "fit failed";
     if (c.flagged()) return "a parameter at its bound or with a degenerate covariance";
     if (!(c.heldout_gap <= opt.pair_gap_ratio * previous.heldout_gap))
-        return sectan::message("held-out gap not ", gap_cut_words(opt.pair_gap_ratio), " relative to the ",
+        return sectan::message("held-out gap not ", detail::gap_cut_words(opt.pair_gap_ratio), " relative to the ",
                                previous.spec.size(), "-term model");
     if (!(c.bic < previous.bic - opt.pair_delta_bic))
         return sectan::message("BIC not lower than the ", previous.spec.size(), "-term model's by the required margin");
