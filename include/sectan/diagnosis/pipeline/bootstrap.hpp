@@ -313,6 +313,15 @@ inline std::vector<double> predicted_residual(const nominal_model& m, const tria
     if (out.usable * 2 < s.resamples)
         out.warnings.push_back(sectan::message("only ", out.usable, " of ", s.resamples,
                                                " bootstrap resamples could be refitted: the intervals are unreliable"));
+    // Fewer than one refit expected beyond an interval end: the percentile is read between the
+    // two most extreme refits, which fall short of it (10 runs at 95 %, tail 0.85 %: 39 resamples
+    // cover the true value in 24 of 30 seeded cases, 199 in 26, as often as the normal-theory
+    // interval; docs/diagnosis.md, "Coverage of the bootstrap").
+    if (out.usable > 0 && double(out.usable) * a < 1)
+        out.warnings.push_back(sectan::message(
+            out.usable, " bootstrap resamples are too few for intervals read at the ", detail::g3(100 * a),
+            " % and ", detail::g3(100 - 100 * a), " % points: their ends are the extreme refits, so the intervals are too narrow; use at least ",
+            std::size_t(std::ceil(1 / a)), " resamples"));
     if (runs > 1 && runs < 5) {
         std::size_t distinct = 1; // C(2R-1, R) multisets of R runs
         for (std::size_t k = 1; k <= runs; ++k) distinct = distinct * (runs - 1 + k) / k;
