@@ -78,12 +78,11 @@ static int coverage_cases() {
 }
 
 // Issue 16's target: >= 90 % coverage (27/30) at the stated 95 %. Measured (2026-12-18,
-// docs/diagnosis.md "Coverage of the bootstrap"): the fit is unbiased (noise-free data give
-// c1 = 8000.00; the start band is never active; refits from the truth reach the same optimum),
-// but these 30 data sets are a hard draw: the formal 95 % interval covers only 25 of them (and
-// MEASURE_FORMAL over SECTAN_BOOTSTRAP_CASES=200). The bootstrap covers 26/30 here and MEASURE_BOOT
-// over the 200, so the target holds over many cases but not on every set of 30: the check guards
-// the measured 26/30 less two, and shows that it rejects a resampler that does not resample.
+// docs/diagnosis.md "Coverage of the bootstrap"): the fit is unbiased (checked below), but these
+// 30 data sets are a hard draw: the formal 95 % interval covers only 25 of them (187 of 200 with
+// SECTAN_BOOTSTRAP_CASES=200). The bootstrap covers 26/30 here and 183 of 200 (91.5 %), 25-29 per
+// 30: the target holds over 200 cases, not on every 30. The check guards the measured 26/30
+// less two, and shows that it rejects a resampler that does not resample.
 // Each case draws its own resamples (seed = the case's): with one seed all cases would share one
 // set of draws, and a set whose run multiplicities vary little (seed 7, 39 draws: variance 0.83
 // against 0.9) narrows every interval at once. 199 resamples: with 39 the interval ends are the
@@ -91,7 +90,7 @@ static int coverage_cases() {
 TEST_CASE("bootstrap: 95% run-level intervals over 30 seeded cases; a broken resampler fails") {
     const int cases = coverage_cases();
     constexpr std::size_t resamples = 199;
-    int covered = 0, covered_broken = 0, covered_formal = 0;
+    int covered = 0, covered_broken = 0, covered_formal = 0, held = 0;
     double sum = 0, sum2 = 0, sum_se = 0;
     for (int i = 0; i < cases; ++i) {
         const auto cfg = damping_case(5000 + unsigned(i), 10);
@@ -109,21 +108,34 @@ TEST_CASE("bootstrap: 95% run-level intervals over 30 seeded cases; a broken res
         covered += p.lo <= true_c1 && true_c1 <= p.hi;
         sum += p.estimate, sum2 += p.estimate * p.estimate, sum_se += p.stderr_boot;
         covered_formal += std::abs(p.estimate - true_c1) <= 1.96 * p.formal_stderr;
+        // The fit is unbiased: on the noise-free truth it returns the true c1, and from the true
+        // c1 it reaches the pipeline's optimum; and the start band holds no start.
+        const auto& c = r.findings.candidates[r.findings.verdict.candidate];
+        trial_data clean = s.data; // as generated (screening may drop a noisy sample)
+        for (std::size_t k = 0; k < clean.runs.size(); ++k) {
+            clean.runs[k].speed = s.truth[k];
+            held += c.u0[k] <= r.findings.band.lo[k] || c.u0[k] >= r.findings.band.hi[k];
+        }
+        CHECK(fit_candidate(cfg.ship, clean, all_runs(clean), c.spec, c.params, s.u0).theta[0] ==
+              Catch::Approx(true_c1).margin(1));
+        fit_settings from_truth;
+        from_truth.band = &r.findings.band;
+        CHECK(fit_candidate(cfg.ship, r.data, all_runs(r.data), c.spec, {true_c1}, s.u0, from_truth).theta[0] ==
+              Catch::Approx(p.estimate).margin(1));
         // The check below must be able to fail: without resampling the interval is the point
         // estimate, which (almost) never covers.
         bootstrap_settings bs;
         bs.resamples = 5;
         bs.level = 0.95;
         bs.draw = no_resampling;
-        const auto& c = r.findings.candidates[r.findings.verdict.candidate];
         const auto bb = bootstrap_candidate(cfg.ship, r.data, c, r.findings.band, bs, 2);
         covered_broken += bb.params[0].lo <= true_c1 && true_c1 <= bb.params[0].hi;
         std::printf("case %2d: c1 %.0f, 95%% bootstrap [%.0f, %.0f] (stderr %.0f), formal +-%.0f\n", i, p.estimate, p.lo,
                     p.hi, p.stderr_boot, p.formal_stderr);
     }
     std::printf("covered: bootstrap %d/%d, formal 95%% %d/%d, broken resampler %d/%d; estimates %.1f +- %.1f, mean "
-                "bootstrap stderr %.1f\n", covered, cases, covered_formal, cases, covered_broken, cases, sum / cases,
-                std::sqrt(std::max(sum2 / cases - sum * sum / cases / cases, 0.0)), sum_se / cases);
+                "bootstrap stderr %.1f; starts held by the band %d\n", covered, cases, covered_formal, cases, covered_broken,
+                cases, sum / cases, std::sqrt(std::max(sum2 / cases - sum * sum / cases / cases, 0.0)), sum_se / cases, held);
     if (cases == 30) {
         CHECK(covered >= 24);       // the measured 26/30, less two (27/30 is met over many cases, not on this set)
         CHECK(covered_broken < 24); // the same check rejects a resampler that does not resample
