@@ -130,6 +130,14 @@ TEST_CASE("bootstrap: 95% run-level intervals over 30 seeded cases; a broken res
         bs.draw = no_resampling;
         const auto bb = bootstrap_candidate(cfg.ship, r.data, c, r.findings.band, bs, 2);
         covered_broken += bb.params[0].lo <= true_c1 && true_c1 <= bb.params[0].hi;
+        if (i == 0) { // 39 resamples do not reach the 0.85 % tail: the report says so
+            bootstrap_settings few;
+            few.resamples = 39;
+            few.level = 0.95;
+            const auto bf = bootstrap_candidate(cfg.ship, r.data, c, r.findings.band, few, 2);
+            CHECK(bf.tail * 39 < 1);
+            CHECK(too_few_warning(bf));
+        }
         std::printf("case %2d: c1 %.0f, 95%% bootstrap [%.0f, %.0f] (stderr %.0f), formal +-%.0f\n", i, p.estimate, p.lo,
                     p.hi, p.stderr_boot, p.formal_stderr);
     }
@@ -165,9 +173,10 @@ TEST_CASE("bootstrap: the same seed gives the same resamples on 1 and 2 jobs; an
     CHECK(r.bootstrap->shrink_lo <= r.bootstrap->shrink_hi);
     CHECK(r.bootstrap->seed == 7);
     CHECK(r.bootstrap->resamples == 12);
-    // 12 resamples of 4 runs at 90 %: the ends are read at 0.33 %, beyond the extreme refits.
+    // 12 resamples of 4 runs at 90 %: the ends (0.33 %) are the extreme refits, as meant with
+    // few runs: the warning is the "distinct resamples" one, not "too few".
     CHECK(r.bootstrap->tail * 12 < 1);
-    CHECK(too_few_warning(*r.bootstrap));
+    CHECK_FALSE(too_few_warning(*r.bootstrap));
 }
 
 TEST_CASE("bootstrap: one run is resampled in moving blocks longer than the noise's correlation") {

@@ -316,8 +316,9 @@ inline std::vector<double> predicted_residual(const nominal_model& m, const tria
     // Fewer than one refit expected beyond an interval end: the percentile is read between the
     // two most extreme refits, which fall short of it (10 runs at 95 %, tail 0.85 %: 39 resamples
     // cover the true value in 24 of 30 seeded cases, 199 in 26, as often as the normal-theory
-    // interval; docs/diagnosis.md, "Coverage of the bootstrap").
-    if (out.usable > 0 && double(out.usable) * a < 1)
+    // interval; docs/diagnosis.md, "Coverage of the bootstrap"). Not with 2-4 runs: there the
+    // extremes are meant (the range of the few distinct resamples; warned below).
+    if (out.usable > 0 && double(out.usable) * a < 1 && !(runs > 1 && runs < 5))
         out.warnings.push_back(sectan::message(
             out.usable, " bootstrap resamples are too few for intervals read at the ", detail::g3(100 * a),
             " % and ", detail::g3(100 - 100 * a), " % points: their ends are the extreme refits, so the intervals are too narrow; use at least ",
