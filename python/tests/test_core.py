@@ -64,8 +64,10 @@ def test_stepper_equals_cpp_bit_for_bit(reference):
 
 
 def test_quickstart_numbers():
+    # What examples/quickstart.cpp prints (the C++ build, same options; since the cells are sized to
+    # 0.9 of width_tol, docs/method.md, the adaptive cells).
     sol = CASES["quickstart"]()
-    assert f"{sol.lower(0.5):.6f} {sol.upper(0.5):.6f}" == "1.594467 1.595142"
+    assert f"{sol.lower(0.5):.6f} {sol.upper(0.5):.6f}" == "1.594415 1.595188"
     assert sol.max_width <= 1e-3
 
 
