@@ -246,7 +246,18 @@ template <class T, class R, class F>
             continue;
         }
         out.steps.push_back(*step);
-        out.max_width = std::max(out.max_width, (step->below + step->above) * (T(1) + T(4) * unit_roundoff<T>));
+        {
+            // The bounds are m - below and m + above, each rounded once at |m| <= m_abs on the
+            // step: their difference may exceed below + above by u (m_abs + below) + u (m_abs +
+            // above) (bench_smoke: 3.45e-7 wide at y = 7.8, 2.6e-9 of the width per ulp of y).
+            using std::abs;
+            const T u = unit_roundoff<T>, hs = step->t_end - step->t_start;
+            const auto& c = step->c;
+            const T m_abs = abs(c[0]) + hs * (abs(c[1]) + hs * (abs(c[2]) + hs * abs(c[3])));
+            out.max_width = std::max(out.max_width, ((step->below + step->above) * (T(1) + T(4) * u) +
+                                                     T(2) * u * (m_abs + std::max(step->below, step->above))) *
+                                                        (T(1) + T(4) * u));
+        }
         const T grow_by = dmax > T(0) ? T(0.9) * cbrt(target / dmax) : T(2);
         tau = std::max(tau, h) * std::clamp(grow_by, T(0.2), T(2));
         tk = t1;
