@@ -58,7 +58,8 @@ TEST_CASE("thrust_scale: explained, parameter recovered, report schema") {
     CHECK(last_done == last_total);
     CHECK(calls >= 11);
     const std::size_t singles = catalogue().defaults(s.data).size() - d.skipped.size();
-    CHECK(last_total == singles + detail::max_pairs(singles, o.pair_anchors)); // pairs counted from the start
+    // Pairs and the structure search's fits counted from the start.
+    CHECK(last_total == singles + detail::max_pairs(singles, o.pair_anchors) + max_structure_fits(singles, o.max_terms));
     CHECK_FALSE(d.spans.empty());
     const auto j = to_json(d);
     CHECK(j["schema"] == "sectan.diagnosis/1");

@@ -103,8 +103,10 @@ add_test(NAME diagnosis_kvlcc2_json_is_data COMMAND ${CMAKE_COMMAND} -DEXPECT_RC
     -DWORK=${_fake} "-DCMD=${_exe}|${_fake}|--json|./zigzag-dev.csv" -P "${_root}/tests/diagnosis/cli_check.cmake")
 set_tests_properties(diagnosis_kvlcc2_json_is_data PROPERTIES LABELS diagnosis)
 
+# Three runs, the resistance view, the structure path and the discrepancy (against speed, and
+# against time for each run: the chosen model leaves residual spans).
 add_test(NAME diagnosis_browser_kvlcc2 COMMAND ${CMAKE_COMMAND}
-    -DHTML=${_out}/kvlcc2_report.html -DPNG=${_out}/kvlcc2_report.png -DFIGURES=5
+    -DHTML=${_out}/kvlcc2_report.html -DPNG=${_out}/kvlcc2_report.png -DFIGURES=9
     -DWORK=${_out} -P "${_browser}")
 set_tests_properties(diagnosis_browser_kvlcc2 PROPERTIES LABELS "real-data;browser" TIMEOUT 180
     FIXTURES_REQUIRED diagnosis_kvlcc2_html SKIP_REGULAR_EXPRESSION "SKIPPED:")
