@@ -172,8 +172,12 @@ TEST_CASE("step under a forcing model: linear over the step, lagged engine thrus
         fs.push_back(forcing_at(k + 1));
     }
     const auto sol = sectan::solve(sectan::power_law{d_per_m, 2.0}, sectan::forcing::piecewise_linear<double>{ts, fs}, 0.0, 1.0, 3600.0, tol(1e-3));
-    CHECK_THAT(st.lower(), Catch::Matchers::WithinAbs(sol.lower(3600.0), 1e-12));
-    CHECK_THAT(st.upper(), Catch::Matchers::WithinAbs(sol.upper(3600.0), 1e-12));
+    // Not bit for bit: the step's linear piece and solve's piecewise-linear forcing take their
+    // forcing integrals from different kernels (numeric/kernels.hpp), each rounded outward; over
+    // 36,000 steps they differ by rounding only (measured 1.2e-12 lower, 7.8e-13 upper, width 1e-3).
+    INFO("lower: stepper - solve = " << st.lower() - sol.lower(3600.0) << ", upper: " << st.upper() - sol.upper(3600.0));
+    CHECK_THAT(st.lower(), Catch::Matchers::WithinAbs(sol.lower(3600.0), 1e-11));
+    CHECK_THAT(st.upper(), Catch::Matchers::WithinAbs(sol.upper(3600.0), 1e-11));
 
     // A lagged engine: one relaxing piece per step gives what solve gives with the same orders
     // repeated every step (the same thrust, with breaks at the step times like the stepper's).
