@@ -16,6 +16,10 @@ set(_needs_diagnose_kvlcc2 sectan::diagnosis)
 # Arguments of an example's ctest run: the test checks that it works, so keep big runs small
 # (embed_in_simulator [ships] [seconds]: 1,000 ships for 60 s instead of 10,000 for 600 s).
 set(_test_args_embed_in_simulator 1000 60)
+# diagnose_kvlcc2 reads the real data; its full run with --check is tests/diagnosis_real's
+# diagnosis_real_kvlcc2, so the example test runs it on every 5th sample only.
+set(_test_args_diagnose_kvlcc2 --decimate 5)
+set(_labels_diagnose_kvlcc2 real-data)
 
 add_custom_target(sectan_examples)
 foreach(name IN LISTS SECTAN_EXAMPLES)
@@ -45,7 +49,7 @@ foreach(name IN LISTS SECTAN_EXAMPLES)
         add_test(NAME example.${name} COMMAND sectan_example_${name} ${_test_args_${name}}
             WORKING_DIRECTORY "${_run}")
         set_tests_properties(example.${name} PROPERTIES
-            LABELS example TIMEOUT 300 SKIP_RETURN_CODE 77
+            LABELS "example;${_labels_${name}}" TIMEOUT 300 SKIP_RETURN_CODE 77
             ENVIRONMENT "SECTAN_DATA_DIR=${_data_dir}")
     endif()
 endforeach()

@@ -2,7 +2,14 @@
 // against a straight-line surge model, with catalogue effects and channel force terms.
 //
 //   diagnose_kvlcc2 [DATA_DIR] [--json REPORT.json] [--html REPORT.html] [--jobs N] [--check]
-//                   [--as-given] [--decimate N]
+//                   [--as-given] [--decimate N] [--speed-scaled] [--priors FILE]
+//
+// Candidates: the catalogue and the channel terms of the MMG surge polynomial's forms (x, x^2,
+// x*|x| of v_b, r, delta and their products), with the MMG signs of the four MMG terms as priors
+// (kvlcc2_mmg_signs.json beside this source; --priors FILE replaces it, --priors none drops it):
+// a fit of the wrong sign ends on its bound, is flagged and cannot be chosen. --speed-scaled adds
+// the x^2*speed^2 forms (a data-driven exploration; docs/kvlcc2.md section 3b). The verdict's
+// terms are then compared with the published MMG coefficients (mmg_reference below).
 //
 // DATA_DIR holds zigzag-dev.csv and model.json; default $SECTAN_DATA_DIR/kvlcc2-hsva, else
 // ../shared/data/kvlcc2-hsva. When it is absent the example says so and returns 77 (skipped).
@@ -108,10 +115,52 @@ dg::trial_data decimated(dg::trial_data d, unsigned n) {
 }
 
 /// The documented result of the default mode (docs/kvlcc2.md): shrink, then key, value, stderr.
-const std::vector<std::string> pinned_effects = {"force:v_b^2*speed^2", "force:delta^2"};
-constexpr double pinned_shrink = 0.970;
-const std::tuple<std::string, double, double> pinned_params[] = {{"force:delta^2.k", -69.89, 0.093},
-                                                                 {"force:v_b^2*speed^2.k", -1401.6, 2.64}};
+const std::vector<std::string> pinned_effects = {"force:delta^2", "force:v_b*r"};
+constexpr double pinned_shrink = 0.955;
+const std::tuple<std::string, double, double> pinned_params[] = {{"force:delta^2.k", -18.20, 0.268},
+                                                                 {"force:v_b*r.k", 7112, 19.8}};
+
+/// The MMG surge coefficients (Yasukawa & Yoshimura 2015, KVLCC2 at L = 7 m) of the force the
+/// straight-line model lacks, in the channel terms' units; the arithmetic is docs/kvlcc2.md
+/// section 4 (the left-hand-side mass terms included; delta^2 is a small-angle estimate).
+struct mmg_term {
+    const char* key;
+    double value;
+    const char* unit;
+};
+constexpr mmg_term mmg_reference[] = {{"force:v_b*r.k", 5780, "kg"},      // m + m_y + X_vr' q L^2
+                                      {"force:v_b^2.k", -98.7, "kg/m"},   // (X_vv' - R0') q
+                                      {"force:r^2.k", 1655, "kg m"},      // x_G m + X_rr' q L^3
+                                      {"force:delta^2.k", -45, "N"}};     // -(1 - t_R) F_N sin(delta)
+/// How a fitted term is judged physically interpretable: it is a term of the MMG surge equation,
+/// with the MMG sign, and within this factor of the published coefficient.
+constexpr double mmg_factor = 3;
+
+struct mmg_comparison {
+    std::string key;
+    double fitted = NAN, published = NAN; ///< published NaN: no MMG counterpart
+    std::string unit;
+    [[nodiscard]] bool interpretable() const {
+        return std::isfinite(published) && fitted * published > 0 && std::abs(fitted / published) <= mmg_factor &&
+               std::abs(published / fitted) <= mmg_factor;
+    }
+};
+
+std::vector<mmg_comparison> compare_with_mmg(const dg::diagnosis_verdict& v) {
+    std::vector<mmg_comparison> out;
+    for (const auto& [key, value] : v.params) {
+        mmg_comparison c{key, value, NAN, ""};
+        for (const auto& m : mmg_reference)
+            if (key == m.key) c.published = m.value, c.unit = m.unit;
+        out.push_back(c);
+    }
+    return out;
+}
+
+/// The sign priors shipped beside this source (__FILE__ is the absolute path CMake compiles).
+std::string default_priors_file() {
+    return (std::filesystem::path(__FILE__).parent_path() / "kvlcc2_mmg_signs.json").string();
+}
 
 std::string default_data_dir() {
     if (const char* e = std::getenv("SECTAN_DATA_DIR"); e && *e) return std::string(e) + "/kvlcc2-hsva";
@@ -121,22 +170,25 @@ std::string default_data_dir() {
 } // namespace
 
 int main(int argc, char** argv) {
-    std::string dir, json_path, html_path;
+    std::string dir, json_path, html_path, priors_path = default_priors_file();
     unsigned jobs = 2, decimate = 1;
-    bool check = false, as_given = false;
+    bool check = false, as_given = false, speed_scaled = false;
     for (int a = 1; a < argc; ++a) {
         const std::string s = argv[a];
-        if ((s == "--json" || s == "--html" || s == "--jobs" || s == "--decimate") && a + 1 < argc) {
+        if ((s == "--json" || s == "--html" || s == "--jobs" || s == "--decimate" || s == "--priors") && a + 1 < argc) {
             const std::string v = argv[++a];
             if (s == "--json") json_path = v;
             else if (s == "--html") html_path = v;
+            else if (s == "--priors") priors_path = v == "none" ? "" : v;
             else if (s == "--jobs") jobs = unsigned(std::max(1, std::atoi(v.c_str())));
             else decimate = unsigned(std::max(1, std::atoi(v.c_str())));
         } else if (s == "--check") check = true;
         else if (s == "--as-given") as_given = true;
+        else if (s == "--speed-scaled") speed_scaled = true;
         else if (!s.empty() && s[0] != '-' && dir.empty()) dir = s;
         else {
-            std::cerr << "usage: diagnose_kvlcc2 [DATA_DIR] [--json FILE] [--html FILE] [--jobs N] [--check]\n";
+            std::cerr << "usage: diagnose_kvlcc2 [DATA_DIR] [--json FILE] [--html FILE] [--jobs N] [--check] [--as-given]\n"
+                         "                       [--decimate N] [--speed-scaled] [--priors FILE|none]\n";
             return 2;
         }
     }
@@ -154,13 +206,14 @@ int main(int argc, char** argv) {
         const auto data =
             decimated(as_given ? dg::read_trial_csv(csv) : to_body_frame(dg::read_trial_csv(csv)), decimate);
         dg::channel_term_options terms;
-        terms.speed_scaled = true; // x^2*speed^2: rudder and hull forces scale with the dynamic pressure
+        terms.speed_scaled = speed_scaled; // x^2*speed^2: hull and rudder forces scale with the dynamic pressure
         if (!as_given) // the body-frame sway v_b in the place of the earth-fixed v it was rotated from
             for (const auto& c : data.channel_names)
                 if (c != "v_b") terms.channels.push_back(c == "v" ? "v_b" : c);
         dg::diagnosis_options opt;
         opt.registry = dg::catalogue_with_channels(terms);
         opt.jobs = jobs;
+        if (!priors_path.empty() && !as_given) opt.priors = dg::read_priors(priors_path); // keys name v_b
         const auto result = dg::run_diagnosis(model, data, opt);
         const auto& d = result.findings;
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -170,6 +223,18 @@ int main(int argc, char** argv) {
         if (decimate > 1) std::printf("decimated: every %u-th sample\n", decimate);
         std::printf("diagnosis of %zu runs, %zu samples, %zu candidates: %.1f s wall\n", d.runs, d.samples,
                     d.candidates.size(), seconds);
+
+        std::printf("priors: %s\n", opt.priors ? opt.priors->source.c_str() : "none");
+
+        // The verdict's terms against the published MMG coefficients.
+        const auto mmg = compare_with_mmg(d.verdict);
+        std::printf("\nverdict's terms against MMG (interpretable: MMG term, MMG sign, within %gx):\n", mmg_factor);
+        for (const auto& c : mmg)
+            if (std::isfinite(c.published))
+                std::printf("  %-24s %10.4g  MMG %8.4g %-5s ratio %5.2f  %s\n", c.key.c_str(), c.fitted, c.published,
+                            c.unit.c_str(), c.fitted / c.published, c.interpretable() ? "interpretable" : "NOT interpretable");
+            else
+                std::printf("  %-24s %10.4g  no MMG counterpart\n", c.key.c_str(), c.fitted);
 
         // Where: the gap against the zigzag's phases.
         const auto phases = zigzag_phases(d, data);
@@ -207,8 +272,15 @@ int main(int argc, char** argv) {
                                                {"span_samples_checking", p.span_check},
                                                {"mean_extra_force_turning", p.force_turn},
                                                {"mean_extra_force_checking", p.force_check}});
+        report["mmg_comparison"] = nlohmann::json::array();
+        for (const auto& c : mmg)
+            report["mmg_comparison"].push_back(
+                {{"key", c.key}, {"fitted", c.fitted},
+                 {"published", std::isfinite(c.published) ? nlohmann::json(c.published) : nlohmann::json()},
+                 {"unit", c.unit}, {"interpretable", c.interpretable()}});
         report["wall_seconds"] = seconds;
         report["frame"] = as_given ? "as given" : "body";
+        report["speed_scaled"] = speed_scaled;
         report["decimate"] = decimate;
         std::vector<dg::output_file> files;
         if (!json_path.empty()) files.emplace_back(json_path, report.dump(2) + '\n');
@@ -224,7 +296,8 @@ int main(int argc, char** argv) {
         if (check) {
             // The documented answer (docs/kvlcc2.md, section 3), pinned: the verdict's status and
             // effects, its held-out shrink within +-0.02 and each coefficient within 5 of its formal
-            // standard errors (body frame, every sample; other modes only get the sanity checks).
+            // standard errors, each term judged interpretable against MMG (body frame, every sample,
+            // default candidates and priors; other modes only get the sanity checks).
             int failures = 0;
             auto expect = [&](bool ok, const std::string& what) {
                 if (!ok) {
@@ -234,7 +307,7 @@ int main(int argc, char** argv) {
             };
             expect(d.runs == 3 && !d.candidates.empty() && d.candidates.front().heldout_run_rms.size() == 3,
                    "leave-one-run-out over the 3 runs");
-            if (!as_given && decimate == 1) {
+            if (!as_given && decimate == 1 && !speed_scaled && priors_path == default_priors_file()) {
                 const auto& v = d.verdict;
                 expect(v.status == dg::verdict_status::explained, "verdict explained, got '" + to_string(v.status) + "'");
                 expect(v.effects == pinned_effects, "verdict effects " + pinned_effects[0] + " + " + pinned_effects[1]);
@@ -247,6 +320,8 @@ int main(int argc, char** argv) {
                                            ") of ", value));
                 }
                 expect(v.residual_spans > 0, "the explanation is flagged incomplete (residual spans remain)");
+                for (const auto& c : mmg)
+                    expect(c.interpretable(), c.key + " is an MMG term of the MMG sign within 3x of the published value");
             }
             for (const auto& p : phases)
                 expect(p.span_turn > 0 && p.force_turn < p.force_check,

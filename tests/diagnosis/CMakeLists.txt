@@ -10,8 +10,12 @@ sectan_add_test(test_diagnosis_decimate SOURCES test_decimate.cpp LIBRARIES sect
 sectan_add_test(test_diagnosis_output SOURCES test_output.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_derive SOURCES test_derive.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_model_out SOURCES test_model_out.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
+# The coverage campaign (30 seeded cases x 199 refits) is its own test, label `campaign`: a
+# statistical check, not a code path the other cases miss, so the asan preset leaves it out.
 sectan_add_test(test_diagnosis_bootstrap SOURCES test_bootstrap.cpp LIBRARIES sectan::diagnosis LABELS diagnosis
-    TIMEOUT 900)
+    ARGS "~[coverage]")
+add_test(NAME test_diagnosis_bootstrap_coverage COMMAND test_diagnosis_bootstrap --warn NoAssertions "[coverage]")
+set_tests_properties(test_diagnosis_bootstrap_coverage PROPERTIES LABELS "diagnosis;campaign" TIMEOUT 900)
 sectan_add_test(test_diagnosis_discrepancy SOURCES test_discrepancy.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_maneuvering SOURCES test_maneuvering.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)
 sectan_add_test(test_diagnosis_select SOURCES test_select.cpp LIBRARIES sectan::diagnosis LABELS diagnosis)

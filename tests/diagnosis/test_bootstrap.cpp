@@ -87,7 +87,7 @@ static int coverage_cases() {
 // set of draws, and a set whose run multiplicities vary little (seed 7, 39 draws: variance 0.83
 // against 0.9) narrows every interval at once. 199 resamples: with 39 the interval ends are the
 // extreme refits (24/30).
-TEST_CASE("bootstrap: 95% run-level intervals over 30 seeded cases; a broken resampler fails") {
+TEST_CASE("bootstrap: 95% run-level intervals over 30 seeded cases; a broken resampler fails", "[coverage]") {
     const int cases = coverage_cases();
     constexpr std::size_t resamples = 199;
     int covered = 0, covered_broken = 0, covered_formal = 0, held = 0;

@@ -87,11 +87,19 @@ struct structure_path {
     return std::sqrt(v * double(k) / double(k - 1)) / (2 * c.heldout_rms);
 }
 
+namespace detail {
+/// Why a fitted model cannot be a step of the path whatever the others ("" when it can).
+[[nodiscard]] inline std::string unfit_reason(const candidate_result& c) {
+    if (!c.usable) return "fit failed";
+    if (c.flagged()) return "a parameter at its bound or with a degenerate covariance";
+    return {};
+}
+} // namespace detail
+
 /// Why the step `c` (m >= 3 terms) may not be chosen over `previous` (empty: it may).
 [[nodiscard]] inline std::string extension_rejection(const candidate_result& c, const candidate_result& previous,
                                                      const diagnose_options& opt) {
-    if (!c.usable) return "fit failed";
-    if (c.flagged()) return "a parameter at its bound or with a degenerate covariance";
+    if (auto why = detail::unfit_reason(c); !why.empty()) return why;
     if (!(c.heldout_gap <= opt.pair_gap_ratio * previous.heldout_gap))
         return sectan::message("held-out gap not ", detail::gap_cut_words(opt.pair_gap_ratio), " relative to the ",
                                previous.spec.size(), "-term model");
@@ -244,10 +252,10 @@ search_structure(const std::vector<candidate_result>& known, const std::vector<e
     for (std::size_t i = 0; i < path.steps.size(); ++i) {
         auto& s = path.steps[i];
         s.heldout_se = heldout_rms_se(s.model, run_weights);
-        if (i == 0) s.rejection = !s.model.usable ? "fit failed" : s.model.flagged() ? "a parameter at its bound or with a degenerate covariance" : "";
+        if (i == 0) s.rejection = detail::unfit_reason(s.model);
         else if (i == 1) {
             s.rejection = pair_guard(s.model, path.steps[0].model);
-            if (s.rejection.empty() && s.model.flagged()) s.rejection = "a parameter at its bound or with a degenerate covariance";
+            if (s.rejection.empty()) s.rejection = detail::unfit_reason(s.model);
         } else
             s.rejection = extension_rejection(s.model, reference ? *reference : path.steps[0].model, opt);
         s.admissible = s.rejection.empty();

@@ -42,23 +42,23 @@ struct model_out_info {
         if (!best) throw sectan::invalid_argument("recalibrated_model: the verdict's candidate is not in the ranking");
         std::size_t off = 0;
         auto stderr_at = [&](std::size_t q) { return q < best->stderr_params.size() ? best->stderr_params[q] : std::nan(""); };
+        // A one-parameter term already exported (by a family or on its own) is one monomial: the
+        // values add, and the error of the sum is not known without the covariance (null).
+        auto add = [&](fitted_effect fe) {
+            auto same = std::find_if(m.effects.begin(), m.effects.end(),
+                                     [&](const fitted_effect& x) { return x.effect->id() == fe.effect->id(); });
+            if (same == m.effects.end()) return m.effects.push_back(std::move(fe));
+            same->value[0] += fe.value[0];
+            same->stderr_value[0] = std::nan("");
+        };
         for (const auto& e : best->spec.effects) {
             if (const auto* mm = dynamic_cast<const effects::maneuvering*>(&underlying(*e))) {
                 // The family is a sum of channel terms (model/maneuvering.hpp): exported as those,
-                // which the file format and the stepper know. A term the verdict also has on its
-                // own is one monomial: the values add, and the error of the sum is not known
-                // without the covariance, so it is left out (null).
+                // which the file format and the stepper know.
                 const auto channel_terms = catalogue_with_channels();
                 for (const auto& t : mm->terms()) {
-                    const double value = best->params.at(off), se = stderr_at(off);
+                    add({channel_terms.resolve(t.id()), {best->params.at(off)}, {stderr_at(off)}});
                     ++off;
-                    auto same = std::find_if(m.effects.begin(), m.effects.end(),
-                                             [&](const fitted_effect& x) { return x.effect->id() == t.id(); });
-                    if (same != m.effects.end()) {
-                        same->value[0] += value;
-                        same->stderr_value[0] = std::nan("");
-                    } else
-                        m.effects.push_back({channel_terms.resolve(t.id()), {value}, {se}});
                 }
                 continue;
             }
@@ -67,13 +67,7 @@ struct model_out_info {
                 fe.value.push_back(best->params.at(off));
                 fe.stderr_value.push_back(stderr_at(off));
             }
-            if (auto same = std::find_if(m.effects.begin(), m.effects.end(),
-                                         [&](const fitted_effect& x) { return x.effect->id() == e->id(); });
-                same != m.effects.end()) { // a term of an earlier family
-                same->value[0] += fe.value[0];
-                same->stderr_value[0] = std::nan("");
-            } else
-                m.effects.push_back(std::move(fe));
+            add(std::move(fe));
         }
     }
     std::vector<effect_ptr> used;
