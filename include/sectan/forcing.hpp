@@ -335,6 +335,14 @@ struct piecewise_linear {
     [[nodiscard]] T next_break(T t) const noexcept { return detail_pw::next_time(times, t, 0); }
     [[nodiscard]] T band(T) const noexcept { return T(0); }
     void validate() const { detail_pw::validate_table(times, values, "forcing::piecewise_linear"); }
+    /// [local-line] A bound on |local(t)(s) - F(s)| for s in the piece holding t: local's value
+    /// and slope are rounded (docs/method.md "Evenly spaced outputs").
+    [[nodiscard]] T local_rounding(T t) const noexcept {
+        using std::abs;
+        const std::size_t i = detail_pw::piece(times, t);
+        const T next = i + 1 < values.size() ? values[i + 1] : values[i];
+        return numeric::rounding::local_line<T> * (T(2) * abs(values[i]) + abs(next));
+    }
 
 private:
     [[nodiscard]] T slope(std::size_t i, T t) const noexcept {

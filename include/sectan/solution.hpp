@@ -4,6 +4,7 @@
 #include <sectan/concepts.hpp>
 #include <sectan/engine/closed_form.hpp>
 #include <sectan/engine/defect.hpp>
+#include <sectan/forcing.hpp>
 #include <sectan/numeric/kernels.hpp>
 #include <sectan/numeric/rounding.hpp>
 #include <sectan/segment.hpp>
@@ -12,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -103,7 +105,10 @@ public:
     /// its first are stepped by the recurrence y <- y E + G, one multiply-add a value, widened
     /// once per run by the rounding it can carry and by 2 end_slack() of time (so each value
     /// brackets the solution at the computed time and at the exact t_first + i dt;
-    /// docs/method.md, "Evenly spaced outputs"). Other segments and forcings: lower(t), upper(t).
+    /// docs/method.md, "Evenly spaced outputs"). Under forcing::piecewise_linear the same with
+    /// y <- y E + G_m, G_m = G_0 + m D (two multiply-adds a value), restarted from the closed
+    /// form every 256 steps and short of the forcing's next break, each value widened by the
+    /// rounding its steps can carry. Other segments and forcings: lower(t), upper(t).
     void evaluate_evenly(T t_first, T dt, Eigen::Index n, Eigen::Array<T, Eigen::Dynamic, 1>& lower_out,
                          Eigen::Array<T, Eigen::Dynamic, 1>& upper_out) const {
         if (n < 0) throw invalid_argument(detail::message("evaluate_evenly: n = ", n, " must be >= 0"));
@@ -260,6 +265,9 @@ private:
         return i == 0 ? t_first : numeric::multiply_add(T(i), dt, t_first);
     }
 
+    /// Steps of the piecewise-linear output recurrence between two closed-form values.
+    static constexpr Eigen::Index output_anchor = 256;
+
     /// evaluate_evenly for one bound (times already checked).
     void eval_evenly(bound b, T t_first, T dt, Eigen::Index n, Eigen::Array<T, Eigen::Dynamic, 1>& out) const {
         const auto& segs = segments(b);
@@ -277,20 +285,25 @@ private:
             const T t_next = k + 1 < segs.size() ? segs[k + 1].t_start : t_end_;
             Eigen::Index j = i + 1;
             while (j < n && evenly_time(t_first, dt, j) < t_next && evenly_time(t_first, dt, j) < s.t_end) ++j;
-            if (!eval_recurrence(s, b, t, dt, i, j, out))
-                for (Eigen::Index m = i; m < j; ++m) out(m) = detail::segment_value(s, forcing_, b, evenly_time(t_first, dt, m));
+            const Eigen::Index done = eval_recurrence(s, b, t_first, t, dt, i, j, out);
+            for (Eigen::Index m = done; m < j; ++m) out(m) = detail::segment_value(s, forcing_, b, evenly_time(t_first, dt, m));
             i = j;
         }
     }
-    /// The output recurrence on ts = t, t + dt, ... (out(i..j-1)) of a linear segment under
-    /// piecewise-constant forcing with slope >= 0; false: not applicable, nothing written.
-    /// The first value is segment_value(s, t); the others step y <- y E + G from its unpadded
-    /// closed form and get the [output-run] allowance for the steps plus the time term.
-    [[nodiscard]] bool eval_recurrence(const segment<T>& s, bound b, T t, T dt, Eigen::Index i, Eigen::Index j,
-                                       Eigen::Array<T, Eigen::Dynamic, 1>& out) const {
-        if constexpr (PiecewiseConstantForcing<F, T> && std::is_floating_point_v<T>) {
+    /// The output recurrence on ts = t, t + dt, ... (out(i..j-1)) of a linear segment with slope
+    /// >= 0 under piecewise-constant or piecewise-linear forcing: writes out(i..done-1) and
+    /// returns done (i: not applicable, nothing written; the caller evaluates the rest).
+    /// The first value is segment_value(s, t); the others step y <- y E + G (G_m = G_0 + m D
+    /// for a linear piece) from its unpadded closed form and get the [output-run] allowance
+    /// ([output-run-linear] and [local-line]) for the steps plus the time term.
+    [[nodiscard]] Eigen::Index eval_recurrence(const segment<T>& s, bound b, T t_first, T t, T dt, Eigen::Index i, Eigen::Index j,
+                                               Eigen::Array<T, Eigen::Dynamic, 1>& out) const {
+        if constexpr (std::is_same_v<F, forcing::piecewise_linear<T>> && std::is_floating_point_v<T>) {
+            (void)t;
+            return eval_linear_recurrence(s, b, t_first, dt, i, j, out);
+        } else if constexpr (PiecewiseConstantForcing<F, T> && std::is_floating_point_v<T>) {
             using std::abs;
-            if (!(s.kind == motion::moving && s.quad == T(0) && s.slope >= T(0) && j - i >= 3)) return false;
+            if (!(s.kind == motion::moving && s.quad == T(0) && s.slope >= T(0) && j - i >= 3)) return i;
             const T sg = b == bound::lower ? T(-1) : T(1);
             const T a = s.slope;
             const T force = T(forcing_.piece_value(s.t_start)), band = T(forcing_.band(s.t_start));
@@ -314,11 +327,69 @@ private:
             const T speed = abs(g) + a * (y_max + run + s.rounding);
             const T pad = s.rounding + run + T(2) * end_slack() * speed * (T(1) + numeric::rounding::closed_form<T>);
             for (Eigen::Index m = i + 1; m < j; ++m) out(m) += sg * pad;
-            return true;
+            return j;
         } else {
-            (void)s, (void)b, (void)t, (void)dt, (void)i, (void)j, (void)out;
-            return false;
+            (void)s, (void)b, (void)t_first, (void)t, (void)dt, (void)j, (void)out;
+            return i;
         }
+    }
+    /// eval_recurrence under forcing::piecewise_linear (docs/method.md, "Evenly spaced outputs"):
+    /// on the segment's piece F is the line L = f0 + f1 (t - t_start) of local(t_start) (the
+    /// closed form's, within local_rounding of F), so the bound's exact flow from the first
+    /// value obeys y_(m+1) = y_m E + G_m, G_m = (L(t_m) + shift) I0 + f1 I1 = G_0 + m D.
+    [[nodiscard]] Eigen::Index eval_linear_recurrence(const segment<T>& s, bound b, T t_first, T dt, Eigen::Index i,
+                                                      Eigen::Index j, Eigen::Array<T, Eigen::Dynamic, 1>& out) const {
+        using std::abs;
+        if (!(s.kind == motion::moving && s.quad == T(0) && s.slope >= T(0) && j - i >= 3)) return i;
+        const T slack = end_slack();
+        // Every exact time t_first + m dt of the run (m > i) lies within 2 slack of a computed one,
+        // so inside the segment's piece: after t_start, and (the run cut short) before the break.
+        if (!(dt > T(4) * slack)) return i;
+        const T brk = T(forcing_.next_break(s.t_start));
+        if (!(s.t_end <= brk)) return i; // the tracker ends every segment at the forcing's breaks
+        while (j - i >= 3 && !(evenly_time(t_first, dt, j - 1) < brk - T(4) * slack)) --j;
+        if (j - i < 3) return i;
+        const T sg = b == bound::lower ? T(-1) : T(1);
+        const T a = s.slope;
+        const auto line = forcing_.local(s.t_start);
+        const T f0 = line.value, f1 = line.slope;
+        const T shift = sg * T(forcing_.band(s.t_start)) - s.intercept;
+        const T e = numeric::decay_and_integral(a, dt).e;
+        T i0 = T(0), i1 = T(0);
+        numeric::monomial_convolutions(a, dt, 1, [&](int n, T in) { (n == 0 ? i0 : i1) = in; });
+        const T d = f1 * dt * i0;
+        // The flow under F, not L: |F - L| <= local_rounding on the piece, times dt a step.
+        const T line_err = T(forcing_.local_rounding(s.t_start));
+        // Restarted from the closed form every output_anchor steps: the allowance stays that
+        // many steps' worth however long the run (a closed form costs ~ 100 of these steps).
+        for (Eigen::Index c = i; c < j; c += output_anchor + 1) {
+            const Eigen::Index c_end = std::min(j, c + output_anchor + 1);
+            const T t_c = evenly_time(t_first, dt, c);
+            const T tau0 = t_c - s.t_start; // the closed form's local time of the first value
+            T y = detail::closed_form(forcing_, s.t_start, s.y_start, a, shift, t_c); // = segment_value - sg rounding
+            out(c) = y + sg * s.rounding;
+            if (c_end - c < 2) break;
+            const T g0 = numeric::multiply_add(numeric::multiply_add(f1, tau0, f0 + shift), i0, f1 * i1);
+            T y_max = abs(y), m = T(0);
+            for (Eigen::Index k = c + 1; k < c_end; ++k) {
+                y = numeric::multiply_add(y, e, numeric::multiply_add(m, d, g0));
+                m += T(1);
+                out(k) = y;
+                y_max = std::max(y_max, abs(y));
+            }
+            const T steps = m;
+            const T l_max = abs(f0) + abs(shift) + abs(f1) * (tau0 + steps * dt); // |L + shift| on the chunk
+            const T g_max = abs(g0) + (steps - T(1)) * abs(d);                    // |G_m|, m < steps
+            // m steps after the first value the error is within m times `rate`.
+            const T rate = numeric::rounding::linear_output_step_allowance(steps, y_max, g_max, l_max * i0 + abs(f1) * i1, d) + line_err * dt;
+            const T near = s.rounding + steps * rate + std::numeric_limits<T>::min();
+            // Times within 2 slack of the values' exact ones: |y'| <= |F + shift| + a |y| there.
+            const T speed = l_max + line_err + abs(f1) * T(2) * slack + a * (y_max + near);
+            const T base = s.rounding + std::numeric_limits<T>::min() + T(2) * slack * speed * (T(1) + numeric::rounding::closed_form<T>);
+            m = T(1);
+            for (Eigen::Index k = c + 1; k < c_end; ++k, m += T(1)) out(k) += sg * numeric::multiply_add(m, rate, base);
+        }
+        return j;
     }
 
     /// Values of one segment at ts(i..j-1). Engine orders (piecewise-constant forcing) take one

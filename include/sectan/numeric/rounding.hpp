@@ -146,6 +146,25 @@ template <class T>
     return closed_form<T> * steps * (y_max + abs(g_step)) + std::numeric_limits<T>::min();
 }
 
+/// [local-line] forcing::piecewise_linear's local line f0 + f1 (t - t_k) against the exact
+/// interpolant on its piece: f1 = (v_(i+1) - v_i) / (t_(i+1) - t_i) carries 3 roundings, f0 =
+/// v_i + f1 (t_k - t_i) 3 more, so they differ by <= 11 u (|v_i| + |v_(i+1) - v_i|) on the piece.
+template <class T>
+inline const T local_line = T(16) * unit_roundoff<T>;
+
+/// [output-run-linear] Sorted outputs of one segment under piecewise-linear forcing, stepped by
+/// y_(m+1) = y_m E + G_m, G_m = G_0 + m D (E = exp(-a dt), a >= 0; G_0 = (f0 + shift + f1 tau_0)
+/// I0 + f1 I1, D = f1 dt I0): each step rounds by a few u of max |y| + max |G| + g_terms
+/// (g_terms = (|f0| + |shift| + |f1| tau) I0 + |f1| I1: G_0's terms may cancel) plus m u |D|
+/// (G_m = G_0 + m D, D rounded), and E <= 1 never amplifies the error carried in, so m <= steps
+/// steps stay within m times this of the exact flow through the first value (docs/method.md,
+/// "Evenly spaced outputs").
+template <class T>
+[[nodiscard]] inline T linear_output_step_allowance(T steps, T y_max, T g_max, T g_terms, T d) noexcept {
+    using std::abs;
+    return closed_form<T> * (y_max + g_max + g_terms + steps * abs(d));
+}
+
 /// [constant-step] The constant-forcing step y_e = y_s e + (F i0 + (shift i0 +- allowance)) of a
 /// bound that starts and ends in an interval [y_min, y_max] (width w, within [-m, m]), whatever F
 /// is: the allowance depends on the interval and the step only, so a stepper folds it into the
