@@ -4,7 +4,8 @@
 //   valgrind --tool=callgrind build/bench/bench/sectan_profile_solve example1 1e-4 20
 //   valgrind --tool=callgrind build/bench/bench/sectan_profile_solve ship 1e-4 30
 //   (also example1_lambda: the forcing as a plain lambda; tanker22: the l = 2.2 hour with its 3600
-//   outputs; tanker22_evenly: the same outputs from solution::evaluate_evenly; mixed / mixed_fleet: 1,000 steppers of different hulls / a mixed_fleet, SOLVES steps)
+//   outputs; tanker22_evenly: the same outputs from solution::evaluate_evenly; tanker22_ramps[_evenly]:
+//   the same with each engine order reached by a 60 s linear thrust ramp (piecewise-linear forcing); mixed / mixed_fleet: 1,000 steppers of different hulls / a mixed_fleet, SOLVES steps)
 //
 // example1: y' + y^2 = t^2 + 1, y(0) = 4 on [0, 4], then lower/upper at 40 times; ship: the
 // six-order engine run of bench/workloads.hpp, solve only (no outputs).
@@ -24,7 +25,7 @@
 
 int main(int argc, char** argv) {
     if (argc != 4) {
-        std::fprintf(stderr, "usage: %s example1|example1_lambda|ship|tanker22|tanker22_evenly WIDTH_TOL SOLVES\n", argv[0]);
+        std::fprintf(stderr, "usage: %s example1|example1_lambda|ship|tanker22|tanker22_evenly|tanker22_ramps|tanker22_ramps_evenly WIDTH_TOL SOLVES\n", argv[0]);
         return 2;
     }
     const std::string which = argv[1];
@@ -69,6 +70,7 @@ int main(int argc, char** argv) {
     const Eigen::ArrayXd e1_ts = Eigen::ArrayXd::LinSpaced(40, 0.1, 4.0);
     const sectan_bench::ship_run ship;
     const sectan_bench::tanker_run tanker;
+    const sectan_bench::tanker_ramp_run ramps;
     const std::vector<double> tanker_tv = tanker.times();
     const Eigen::ArrayXd tanker_ts = Eigen::Map<const Eigen::ArrayXd>(tanker_tv.data(), static_cast<Eigen::Index>(tanker_tv.size()));
     for (int i = 0; i < solves; ++i) {
@@ -86,8 +88,16 @@ int main(int argc, char** argv) {
             s.evaluate_evenly(1.0, 1.0, tanker_ts.size(), lo, hi);
             sink += lo.sum() + hi.sum() + s.max_width();
             segments = s.segments(sectan::bound::lower).size() + s.segments(sectan::bound::upper).size();
+        } else if (which == "tanker22_ramps") { // thrust ramps (piecewise linear), the same 3600 outputs
+            run(ramps.resistance(), ramps.forcing(), 0.0, ramps.y0(), ramps.t_end(), tanker_ts);
+        } else if (which == "tanker22_ramps_evenly") {
+            const auto s = sectan::solve(ramps.resistance(), ramps.forcing(), 0.0, ramps.y0(), ramps.t_end(), o);
+            Eigen::ArrayXd lo, hi;
+            s.evaluate_evenly(1.0, 1.0, tanker_ts.size(), lo, hi);
+            sink += lo.sum() + hi.sum() + s.max_width();
+            segments = s.segments(sectan::bound::lower).size() + s.segments(sectan::bound::upper).size();
         } else {
-            std::fprintf(stderr, "unknown workload '%s' (example1, example1_lambda, ship, tanker22, tanker22_evenly, mixed or mixed_fleet)\n", which.c_str());
+            std::fprintf(stderr, "unknown workload '%s' (example1, example1_lambda, ship, tanker22, tanker22_evenly, tanker22_ramps, tanker22_ramps_evenly, mixed or mixed_fleet)\n", which.c_str());
             return 2;
         }
     }

@@ -125,6 +125,28 @@ struct tanker_run {
     [[nodiscard]] static std::vector<double> times() { return ship_run{}.times(); }
 };
 
+/// The tanker hour at l = 2.2 with each engine order reached by a linear thrust ramp over
+/// `ramp` seconds (a forcing::piecewise_linear of 12 knots): the piecewise-linear output
+/// recurrence's workload (bench/profile_solve.cpp, tanker22_ramps[_evenly]).
+struct tanker_ramp_run {
+    static constexpr double ramp = 60.0;
+    [[nodiscard]] static sectan::power_law<double> resistance() { return tanker_run{}.resistance(); }
+    [[nodiscard]] static sectan::forcing::piecewise_linear<double> forcing() {
+        sectan::forcing::piecewise_linear<double> f;
+        double before = 0.0;
+        for (const auto& o : ship_run::hour_orders()) {
+            f.times.push_back(o.start);
+            f.values.push_back(before / ship_run::mass);
+            f.times.push_back(o.start + ramp);
+            f.values.push_back(o.thrust / ship_run::mass);
+            before = o.thrust;
+        }
+        return f;
+    }
+    [[nodiscard]] static double y0() { return 0.0; }
+    [[nodiscard]] static double t_end() { return ship_run::hour; }
+};
+
 /// Thrust measured at 1 Hz (3600 samples over the hour of ship_run), as a piecewise linear
 /// forcing: the engine orders through a first-order engine response (30 s) with +-2 %
 /// measurement noise from a fixed seed (std::mt19937 is specified bit for bit, so every platform
