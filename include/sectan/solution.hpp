@@ -344,7 +344,7 @@ private:
         const T slack = end_slack();
         // Every exact time t_first + m dt of the run (m > i) lies within 2 slack of a computed one,
         // so inside the segment's piece: after t_start, and (the run cut short) before the break.
-        if (!(dt > T(4) * slack)) return i;
+        if (!(dt > T(4) * slack && T(2) * slack * s.slope <= T(0.5))) return i;
         const T brk = T(forcing_.next_break(s.t_start));
         if (!(s.t_end <= brk)) return i; // the tracker ends every segment at the forcing's breaks
         while (j - i >= 3 && !(evenly_time(t_first, dt, j - 1) < brk - T(4) * slack)) --j;
@@ -361,7 +361,7 @@ private:
         // The flow under F, not L: |F - L| <= local_rounding on the piece, times dt a step.
         const T line_err = T(forcing_.local_rounding(s.t_start));
         // Restarted from the closed form every output_anchor steps: the allowance stays that
-        // many steps' worth however long the run (a closed form costs ~ 100 of these steps).
+        // many steps' worth however long the run (a closed form costs some 30 of these steps).
         for (Eigen::Index c = i; c < j; c += output_anchor + 1) {
             const Eigen::Index c_end = std::min(j, c + output_anchor + 1);
             const T t_c = evenly_time(t_first, dt, c);
@@ -383,8 +383,9 @@ private:
             // m steps after the first value the error is within m times `rate`.
             const T rate = numeric::rounding::linear_output_step_allowance(steps, y_max, g_max, l_max * i0 + abs(f1) * i1, d) + line_err * dt;
             const T near = s.rounding + steps * rate + std::numeric_limits<T>::min();
-            // Times within 2 slack of the values' exact ones: |y'| <= |F + shift| + a |y| there.
-            const T speed = l_max + line_err + abs(f1) * T(2) * slack + a * (y_max + near);
+            // Times within 2 slack of the values' exact ones: |y'| <= |F + shift| + a |y| there, and
+            // |y| grows by |y'| 2 slack at most on the way (2 a slack <= 1/2: the factor 1 + 4 a slack).
+            const T speed = (l_max + line_err + abs(f1) * T(2) * slack + a * (y_max + near)) * (T(1) + T(4) * a * slack);
             const T base = s.rounding + std::numeric_limits<T>::min() + T(2) * slack * speed * (T(1) + numeric::rounding::closed_form<T>);
             m = T(1);
             for (Eigen::Index k = c + 1; k < c_end; ++k, m += T(1)) out(k) += sg * numeric::multiply_add(m, rate, base);

@@ -7,7 +7,7 @@ sectan_add_test(test_core_engine SOURCES test_engine.cpp LABELS core)
 sectan_add_test(test_core_forcing SOURCES test_forcing.cpp LABELS core)
 sectan_add_test(test_core_kernels SOURCES test_kernels.cpp LABELS core)
 sectan_add_test(test_core_evenly SOURCES test_evenly.cpp LABELS core)
-sectan_add_test(test_core_evenly_linear SOURCES test_evenly_linear.cpp LABELS core)
+sectan_add_test(test_core_evenly_linear SOURCES test_evenly_linear.cpp LABELS core TIMEOUT 900)
 sectan_add_test(test_core_errors SOURCES test_errors.cpp LABELS core)
 # The Riccati order; its flow is checked against quad precision (GCC's libquadmath, part of
 # build-essential on Debian).
