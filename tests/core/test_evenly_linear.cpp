@@ -1,6 +1,6 @@
 // solution::evaluate_evenly under forcing::piecewise_linear: the output recurrence y <- y E + G_m
 // (G_m = G_0 + m D) on random problems (power laws l in [1.2, 3], signed and unsigned, rising and
-// falling pieces, runs of >= 10^4 outputs a segment) against
+// falling pieces, runs of 1,580 to 10^4 outputs a segment) against
 //   - each segment's exact flow in long double (the bound the recurrence reproduces: its values
 //     lie on the bound's side of it at the computed and at the exact time t_first + k dt; this
 //     fails without the allowance),
@@ -100,7 +100,8 @@ TEST_CASE("evaluate_evenly under piecewise-linear forcing: the recurrence bracke
                       << *o.width_tol);
         const auto sol = p.is_signed ? sectan::solve(sectan::signed_power_law<double>{p.d, p.l}, p.f, 0.0, p.y0, p.t_end, o)
                                      : sectan::solve(sectan::power_law<double>{p.d, p.l}, p.f, 0.0, p.y0, p.t_end, o);
-        // Runs of 10^4 outputs a segment on average (both bounds' segments counted once).
+        // Runs of 10^4 outputs a segment on average (28-186 segments a bound at 1e-3), at least
+        // 1,580 (318-1,897 at 1e-5, where n is capped).
         const auto& ls = sol.segments(sectan::bound::lower);
         const auto& us = sol.segments(sectan::bound::upper);
         const Eigen::Index n = std::min<Eigen::Index>(10'000 * static_cast<Eigen::Index>(std::max(ls.size(), us.size())), 3'000'000);
