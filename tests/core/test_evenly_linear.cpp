@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <random>
 #include <vector>
@@ -31,6 +32,12 @@ ld phi(int j, ld x) {
         term *= x / ld(k + 1 + j);
     }
     return sum;
+}
+
+/// 10^4, or SECTAN_EVENLY_OUTPUTS_PER_SEGMENT (the asan preset: 300, where 10^4 takes 20 min).
+Eigen::Index outputs_per_segment() {
+    const char* e = std::getenv("SECTAN_EVENLY_OUTPUTS_PER_SEGMENT");
+    return e && std::atol(e) >= 10 ? Eigen::Index(std::atol(e)) : Eigen::Index(10'000);
 }
 
 struct problem {
@@ -104,7 +111,8 @@ TEST_CASE("evaluate_evenly under piecewise-linear forcing: the recurrence bracke
         // 1,580 (318-1,897 at 1e-5, where n is capped).
         const auto& ls = sol.segments(sectan::bound::lower);
         const auto& us = sol.segments(sectan::bound::upper);
-        const Eigen::Index n = std::min<Eigen::Index>(10'000 * static_cast<Eigen::Index>(std::max(ls.size(), us.size())), 3'000'000);
+        const Eigen::Index n = std::min<Eigen::Index>(outputs_per_segment() * static_cast<Eigen::Index>(std::max(ls.size(), us.size())),
+                                                      3'000'000);
         const double t_first = 0.01, dt = (p.t_end - t_first) / static_cast<double>(n - 1);
         Eigen::ArrayXd lo, hi;
         sol.evaluate_evenly(t_first, dt, n, lo, hi);

@@ -39,3 +39,13 @@ add_test(NAME static.layers_rejects
     COMMAND "${CMAKE_COMMAND}" "-DINCLUDE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/layers_violation" -P "${PROJECT_SOURCE_DIR}/cmake/sectan_layer_check.cmake")
 set_tests_properties(static.layers_rejects PROPERTIES LABELS static
     PASS_REGULAR_EXPRESSION "numeric/upward.hpp \\(layer 1\\) includes sectan/engine/engine.hpp.*ship/internal.hpp includes sectan/fleet/detail/pass.hpp: the internals of fleet.*ship/internal.hpp uses a core internal")
+
+# The presets: a test a test preset runs by name is built by its build preset (the fma preset
+# once named test_core_corrected without building it). Its control: a copy missing one target.
+add_test(NAME static.presets
+    COMMAND "${CMAKE_COMMAND}" "-DPRESETS=${PROJECT_SOURCE_DIR}/CMakePresets.json" -P "${PROJECT_SOURCE_DIR}/cmake/sectan_presets_check.cmake")
+set_tests_properties(static.presets PROPERTIES LABELS static)
+add_test(NAME static.presets_rejects
+    COMMAND "${CMAKE_COMMAND}" "-DPRESETS=${CMAKE_CURRENT_SOURCE_DIR}/presets_violation.json" -P "${PROJECT_SOURCE_DIR}/cmake/sectan_presets_check.cmake")
+set_tests_properties(static.presets_rejects PROPERTIES LABELS static
+    PASS_REGULAR_EXPRESSION "test preset 'fma' runs 'test_b', which build preset of 'fma' does not build")
