@@ -86,9 +86,12 @@ if(TARGET sectan-diagnose AND TARGET sectan-synth)
     diagnosis_cli(diagnosis_cli_bad_quote 1 "error: .*bad_quote.csv:5:5: malformed quoted field" ${_diag}
         --data ${_data}/bad_quote.csv --model ${_data}/model.json --out ${_w}/x.json)
     # A model off the data's scale (l = 0.5 with the l = 2 coefficient): not a finding, warned.
+    # Here and in the two flag tests below --bootstrap 0: 200 refits of a model the test does not
+    # look at were 95 % of its time (57 s against 3 s; the bootstrap's own tests are
+    # diagnosis_cli_bootstrap and test_diagnosis_bootstrap).
     diagnosis_cli(diagnosis_cli_l_half 0
         "verdict: unexplained.*warning: measured speed up to [0-9.]+ m/s \\(run '[0-9]+'\\) is [0-9.e-]+ times the[ \n]+nominal model's terminal speed"
-        ${_diag} --data ${_w}/lag.csv --model ${_data}/model_l05.json --out ${_w}/x.json --effects added_mass)
+        ${_diag} --data ${_w}/lag.csv --model ${_data}/model_l05.json --out ${_w}/x.json --effects added_mass --bootstrap 0)
     # One dropout in the synthetic lag data: excluded and reported, same verdict; kept, refused.
     add_test(NAME diagnosis_cli_dropout_data COMMAND ${CMAKE_COMMAND} -DIN=${_w}/lag.csv -DOUT=${_w}/lag_dropout.csv
         -DLINE=1001 -DCOLUMN=4 -DVALUE=-999 -P "${CMAKE_CURRENT_SOURCE_DIR}/edit_csv.cmake")
@@ -106,7 +109,7 @@ if(TARGET sectan-diagnose AND TARGET sectan-synth)
     diagnosis_cli(diagnosis_cli_synth_bound 0 "^$" ${_synth} --out ${_w}/bound.csv --effect added_mass:k=30
         --samples 1200 --seed 6)
     diagnosis_cli(diagnosis_cli_at_bound 0 "verdict: unexplained.  every fitted candidate has a parameter at its bound or with a degenerate covariance; not used \\(a parameter at its bound or with a degenerate covariance\\): added_mass \\(added_mass.k at_bound\\)"
-        ${_diag} --data ${_w}/bound.csv --model ${_w}/model.json --out ${_w}/bound.json --effects added_mass)
+        ${_diag} --data ${_w}/bound.csv --model ${_w}/model.json --out ${_w}/bound.json --effects added_mass --bootstrap 0)
     set_tests_properties(diagnosis_cli_at_bound PROPERTIES DEPENDS "diagnosis_cli_synth_bound;diagnosis_cli_synth")
     diagnosis_cli(diagnosis_cli_scale 0 "warning: measured speed up to [0-9.]+ m/s \\(run '[0-9]+'\\) is [0-9.]+ times the nominal model's terminal speed [0-9.]+ m/s at the largest thrust"
         ${_diag} --data ${_w}/lag.csv --model ${_data}/model_4d.json --out ${_w}/scale.json --effects resistance_scale)
@@ -132,7 +135,7 @@ if(TARGET sectan-diagnose AND TARGET sectan-synth)
         --priors ${_data}/priors_fixed_effect_bound.json)
     diagnosis_cli(diagnosis_cli_priors_binding 0 "engine_lag.tau=5\\+-[^ ]* \\[at_bound\\].*prior bound: engine_lag: engine_lag.tau = 5 sits on its prior upper bound \\([^)]*priors_binding.json\\)"
         ${_diag} --data ${_w}/lag.csv --model ${_w}/model.json --out ${_w}/priors_binding.json --effects engine_lag
-        --priors ${_data}/priors_binding.json --quiet)
+        --priors ${_data}/priors_binding.json --quiet --bootstrap 0)
     diagnosis_cli(diagnosis_cli_model_bad_draft 1 "model_bad_draft.json: draft = -0.5 must be positive\n$"
         ${_diag} --data ${_data}/short_run.csv --model ${_data}/model_bad_draft.json --out ${_w}/x.json)
     diagnosis_cli(diagnosis_cli_maneuvering_columns 1 "--maneuvering-columns: expected 3 column names \\(v,r,delta\\), got 2\n$"
