@@ -303,7 +303,8 @@ private:
             return eval_linear_recurrence(s, b, t_first, dt, i, j, out);
         } else if constexpr (PiecewiseConstantForcing<F, T> && std::is_floating_point_v<T>) {
             using std::abs;
-            if (!(s.kind == motion::moving && s.quad == T(0) && s.slope >= T(0) && j - i >= 3)) return i;
+            j = recurrence_run_end(s, t_first, dt, i, j);
+            if (j == i) return i;
             const T sg = b == bound::lower ? T(-1) : T(1);
             const T a = s.slope;
             const T force = T(forcing_.piece_value(s.t_start)), band = T(forcing_.band(s.t_start));
@@ -323,8 +324,9 @@ private:
             // g's own rounding: u of its terms, not of g (they may cancel).
             const T run = numeric::rounding::output_run_allowance(steps, y_max, (abs(force) + abs(band) + abs(s.intercept)) * step.i0);
             // The values belong to the exact times t + m dt; a reported time is within 2
-            // end_slack() of one, where the bound moves at |y'| = |g - a y| at most this fast.
-            const T speed = abs(g) + a * (y_max + run + s.rounding);
+            // end_slack() of one, where the bound moves at |y'| = |g - a y| at most this fast
+            // (|y| itself moves on the way: the factor 1 + 4 a end_slack(), recurrence_run_end).
+            const T speed = (abs(g) + a * (y_max + run + s.rounding)) * (T(1) + T(4) * a * end_slack());
             const T pad = s.rounding + run + T(2) * end_slack() * speed * (T(1) + numeric::rounding::closed_form<T>);
             for (Eigen::Index m = i + 1; m < j; ++m) out(m) += sg * pad;
             return j;
@@ -333,6 +335,20 @@ private:
             return i;
         }
     }
+    /// The end of the run out(i..j-1) the output recurrence may step (i: none), for a linear
+    /// segment with slope >= 0: every exact time t_first + m dt (m > i) lies within 2 slack of a
+    /// computed one, so it must lie in the segment's forcing piece, after t_start (dt > 4 slack)
+    /// and before the next break (the run stops 4 slack short of it), and |y| may grow by at
+    /// most half within 2 slack (2 slack a <= 1/2: the time term's factor 1 + 4 a slack).
+    [[nodiscard]] Eigen::Index recurrence_run_end(const segment<T>& s, T t_first, T dt, Eigen::Index i, Eigen::Index j) const {
+        if (!(s.kind == motion::moving && s.quad == T(0) && s.slope >= T(0) && j - i >= 3)) return i;
+        const T slack = end_slack();
+        if (!(dt > T(4) * slack && T(2) * slack * s.slope <= T(0.5))) return i;
+        const T brk = T(forcing_.next_break(s.t_start));
+        if (!(s.t_end <= brk)) return i; // the tracker ends every segment at the forcing's breaks
+        while (j - i >= 3 && !(evenly_time(t_first, dt, j - 1) < brk - T(4) * slack)) --j;
+        return j - i < 3 ? i : j;
+    }
     /// eval_recurrence under forcing::piecewise_linear (docs/method.md, "Evenly spaced outputs"):
     /// on the segment's piece F is the line L = f0 + f1 (t - t_start) of local(t_start) (the
     /// closed form's, within local_rounding of F), so the bound's exact flow from the first
@@ -340,15 +356,9 @@ private:
     [[nodiscard]] Eigen::Index eval_linear_recurrence(const segment<T>& s, bound b, T t_first, T dt, Eigen::Index i,
                                                       Eigen::Index j, Eigen::Array<T, Eigen::Dynamic, 1>& out) const {
         using std::abs;
-        if (!(s.kind == motion::moving && s.quad == T(0) && s.slope >= T(0) && j - i >= 3)) return i;
+        j = recurrence_run_end(s, t_first, dt, i, j);
+        if (j == i) return i;
         const T slack = end_slack();
-        // Every exact time t_first + m dt of the run (m > i) lies within 2 slack of a computed one,
-        // so inside the segment's piece: after t_start, and (the run cut short) before the break.
-        if (!(dt > T(4) * slack && T(2) * slack * s.slope <= T(0.5))) return i;
-        const T brk = T(forcing_.next_break(s.t_start));
-        if (!(s.t_end <= brk)) return i; // the tracker ends every segment at the forcing's breaks
-        while (j - i >= 3 && !(evenly_time(t_first, dt, j - 1) < brk - T(4) * slack)) --j;
-        if (j - i < 3) return i;
         const T sg = b == bound::lower ? T(-1) : T(1);
         const T a = s.slope;
         const auto line = forcing_.local(s.t_start);
