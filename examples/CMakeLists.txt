@@ -48,8 +48,9 @@ foreach(name IN LISTS SECTAN_EXAMPLES)
         file(MAKE_DIRECTORY "${_run}")
         add_test(NAME example.${name} COMMAND sectan_example_${name} ${_test_args_${name}}
             WORKING_DIRECTORY "${_run}")
+        set(_labels example ${_labels_${name}})
         set_tests_properties(example.${name} PROPERTIES
-            LABELS "example;${_labels_${name}}" TIMEOUT 300 SKIP_RETURN_CODE 77
+            LABELS "${_labels}" TIMEOUT 300 SKIP_RETURN_CODE 77
             ENVIRONMENT "SECTAN_DATA_DIR=${_data_dir}")
     endif()
 endforeach()
