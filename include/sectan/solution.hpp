@@ -285,26 +285,27 @@ private:
             const T t_next = k + 1 < segs.size() ? segs[k + 1].t_start : t_end_;
             Eigen::Index j = i + 1;
             while (j < n && evenly_time(t_first, dt, j) < t_next && evenly_time(t_first, dt, j) < s.t_end) ++j;
-            const Eigen::Index done = eval_recurrence(s, b, t_first, t, dt, i, j, out);
+            const Eigen::Index done = eval_recurrence(s, b, t_first, dt, i, j, out);
             for (Eigen::Index m = done; m < j; ++m) out(m) = detail::segment_value(s, forcing_, b, evenly_time(t_first, dt, m));
             i = j;
         }
     }
-    /// The output recurrence on ts = t, t + dt, ... (out(i..j-1)) of a linear segment with slope
+    /// The output recurrence on the times t_first + m dt, m = i .. j-1 (out(i..j-1); the caller
+    /// has checked evenly_time(i) as it is) of a linear segment with slope
     /// >= 0 under piecewise-constant or piecewise-linear forcing: writes out(i..done-1) and
     /// returns done (i: not applicable, nothing written; the caller evaluates the rest).
-    /// The first value is segment_value(s, t); the others step y <- y E + G (G_m = G_0 + m D
+    /// The first value is segment_value at evenly_time(i); the others step y <- y E + G (G_m = G_0 + m D
     /// for a linear piece) from its unpadded closed form and get the [output-run] allowance
     /// ([output-run-linear] and [local-line]) for the steps plus the time term.
-    [[nodiscard]] Eigen::Index eval_recurrence(const segment<T>& s, bound b, T t_first, T t, T dt, Eigen::Index i, Eigen::Index j,
+    [[nodiscard]] Eigen::Index eval_recurrence(const segment<T>& s, bound b, T t_first, T dt, Eigen::Index i, Eigen::Index j,
                                                Eigen::Array<T, Eigen::Dynamic, 1>& out) const {
         if constexpr (std::is_same_v<F, forcing::piecewise_linear<T>> && std::is_floating_point_v<T>) {
-            (void)t;
             return eval_linear_recurrence(s, b, t_first, dt, i, j, out);
         } else if constexpr (PiecewiseConstantForcing<F, T> && std::is_floating_point_v<T>) {
             using std::abs;
             j = recurrence_run_end(s, t_first, dt, i, j);
             if (j == i) return i;
+            const T t = evenly_time(t_first, dt, i);
             const T sg = b == bound::lower ? T(-1) : T(1);
             const T a = s.slope;
             const T force = T(forcing_.piece_value(s.t_start)), band = T(forcing_.band(s.t_start));
@@ -331,7 +332,7 @@ private:
             for (Eigen::Index m = i + 1; m < j; ++m) out(m) += sg * pad;
             return j;
         } else {
-            (void)s, (void)b, (void)t_first, (void)t, (void)dt, (void)j, (void)out;
+            (void)s, (void)b, (void)t_first, (void)dt, (void)j, (void)out;
             return i;
         }
     }

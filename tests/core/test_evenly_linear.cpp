@@ -44,19 +44,22 @@ struct problem {
     bool is_signed;
     double d, l, y0, t_end;
     sectan::forcing::piecewise_linear<double> f;
+    /// The piece [times[i], times[i+1]) holding t; times.size() before the first or after the last.
+    [[nodiscard]] std::size_t piece(ld t) const {
+        if (t < f.times.front()) return f.times.size();
+        for (std::size_t i = 0; i + 1 < f.times.size(); ++i)
+            if (t < f.times[i + 1]) return i;
+        return f.times.size();
+    }
+    /// Slope of the exact interpolant on the piece holding t (0 where the end values are held).
+    [[nodiscard]] ld slope(ld t) const {
+        const std::size_t i = piece(t);
+        return i == f.times.size() ? 0 : (ld(f.values[i + 1]) - f.values[i]) / (ld(f.times[i + 1]) - f.times[i]);
+    }
     [[nodiscard]] ld forcing(ld t) const { // the exact interpolant, end values held
         if (t <= f.times.front()) return f.values.front();
-        for (std::size_t i = 0; i + 1 < f.times.size(); ++i)
-            if (t < f.times[i + 1])
-                return ld(f.values[i]) + (ld(f.values[i + 1]) - f.values[i]) / (ld(f.times[i + 1]) - f.times[i]) * (t - f.times[i]);
-        return f.values.back();
-    }
-    /// Slope of the exact interpolant on the piece holding t.
-    [[nodiscard]] ld slope(ld t) const {
-        if (t < f.times.front()) return 0;
-        for (std::size_t i = 0; i + 1 < f.times.size(); ++i)
-            if (t < f.times[i + 1]) return (ld(f.values[i + 1]) - f.values[i]) / (ld(f.times[i + 1]) - f.times[i]);
-        return 0;
+        const std::size_t i = piece(t);
+        return i == f.times.size() ? ld(f.values.back()) : ld(f.values[i]) + slope(t) * (t - f.times[i]);
     }
     [[nodiscard]] ld resistance(ld y) const {
         const ld r = d * std::pow(std::abs(y), ld(l));
