@@ -278,7 +278,8 @@ def main():
         md.append("| workload | variant | 1e-2 | 1e-3 | 1e-4 | 1e-6 |")
         md.append("|---|---|---|---|---|---|")
         for key, rat in summary["issue15"].items():
-            tg = ISSUE15_TARGETS.get(key)
+            # A workload's target holds for each of its variants (every order, outputs either way).
+            tg = next((t for k, t in ISSUE15_TARGETS.items() if key == k or key.startswith(k + "_")), None)
             cells = []
             for k, eps in enumerate(ISSUE15_EPS):
                 x = rat[str(eps)]
@@ -291,7 +292,7 @@ def main():
             s = [r for r in series(rows, group, v) if 0 < r.get("half_width", 0) <= 1e-3 and r.get("segments", 0) > 0]
             if len(s) < 2:
                 continue
-            base = next((b for b in ("sectan_lambda", "sectan") if v == b or v.startswith(b + "_")), v)
+            base = next((b for b in ("sectan_lambda", "sectan_evenly", "sectan") if v == b or v.startswith(b + "_")), v)
             order = v[len(base) + 1:] if v != base else DEFAULT_ORDER
             hw = [r["half_width"] for r in s]
             seg_slope = loglog_slope(hw, [r["segments"] for r in s])

@@ -69,6 +69,38 @@ void run_sectan(benchmark::State& st, const P& p, const sectan::options& o, doub
     }
 }
 
+/// run_sectan with the bracket at the outputs from solution::evaluate_evenly (the output
+/// recurrence); p.times must be uniform_outputs (dt = (t_end - t0) / n from t0 + dt). Checked
+/// against the reference at the same times (each within 2 end_slack() of times[k]).
+template <class P>
+void run_sectan_evenly(benchmark::State& st, const P& p, const sectan::options& o, double width_tol_label) {
+    try {
+        const auto n = static_cast<Eigen::Index>(p.times.size());
+        const double dt = (p.t_end - p.t0) / double(n), t_first = p.t0 + dt;
+        Eigen::ArrayXd lo, hi;
+        std::size_t segments = 0;
+        for (auto _ : st) {
+            const auto sol = sectan::solve(p.resistance, p.forcing, p.t0, p.y0, p.t_end, o);
+            sol.evaluate_evenly(t_first, dt, n, lo, hi);
+            benchmark::DoNotOptimize(lo.data());
+            benchmark::DoNotOptimize(hi.data());
+            segments = std::max(sol.segments(sectan::bound::lower).size(), sol.segments(sectan::bound::upper).size());
+        }
+        double worst = 0;
+        for (Eigen::Index k = 0; k < n; ++k) {
+            const double y = p.reference[static_cast<std::size_t>(k)];
+            if (!(lo(k) <= y && y <= hi(k))) fail(st, "evaluate_evenly misses the reference at t = " + num(p.times[static_cast<std::size_t>(k)]));
+            worst = std::max(worst, (hi(k) - lo(k)) / 2);
+        }
+        st.counters["width_tol"] = width_tol_label;
+        st.counters["half_width"] = worst;
+        st.counters["segments"] = double(segments);
+        st.counters["outputs"] = double(n);
+    } catch (const std::exception& e) {
+        fail(st, e.what());
+    }
+}
+
 /// A cap on CVODE's global error that only a wrong problem or wrong outputs can exceed: its error
 /// is typically 1-100x rtol times the solution's scale; the floor of 1e-4 relative dates from
 /// when Adams lost ~1e-5 at each break of the ship run (fixed, see docs/benchmarks.md).
@@ -158,6 +190,24 @@ void add_accuracy_sweep(const config& c, const std::string& group, const std::st
                                                     run_cvode(st, p, method, rtol, atol_scale);
                                                 }),
                    c);
+    }
+}
+
+/// The sweep's sectan variants with the outputs from evaluate_evenly instead of lower(ts) and
+/// upper(ts): `sectan_evenly` (the default order) and `sectan_evenly_<order>`, over width_tols().
+template <class P>
+void add_evenly_sweep(const config& c, const std::string& group, const P& p) {
+    const auto orders = bracket_orders();
+    for (std::size_t k = 0; k < orders.size(); ++k) {
+        const std::string variant = k == 0 ? std::string("sectan_evenly") : std::string("sectan_evenly_") + orders[k].name;
+        for (const double tol : width_tols()) {
+            sectan::options o;
+            o.width_tol = tol;
+            orders[k].select(o);
+            finish(benchmark::RegisterBenchmark((group + "/" + variant + "/width_tol:" + sci(tol)).c_str(),
+                                                [p, o, tol](benchmark::State& st) { run_sectan_evenly(st, p, o, tol); }),
+                   c);
+        }
     }
 }
 

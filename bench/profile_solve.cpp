@@ -3,6 +3,7 @@
 //
 //   valgrind --tool=callgrind build/bench/bench/sectan_profile_solve example1 1e-4 20
 //   valgrind --tool=callgrind build/bench/bench/sectan_profile_solve ship 1e-4 30
+//   valgrind --tool=callgrind build/bench/bench/sectan_profile_solve tanker22_evenly 1e-4 10 riccati
 //   (also example1_lambda: the forcing as a plain lambda; tanker22: the l = 2.2 hour with its 3600
 //   outputs; tanker22_evenly: the same outputs from solution::evaluate_evenly; tanker22_ramps[_evenly]:
 //   the same with each engine order reached by a 60 s linear thrust ramp (piecewise-linear forcing); mixed / mixed_fleet: 1,000 steppers of different hulls / a mixed_fleet, SOLVES steps)
@@ -24,13 +25,15 @@
 #include <string>
 
 int main(int argc, char** argv) {
-    if (argc != 4) {
-        std::fprintf(stderr, "usage: %s example1|example1_lambda|ship|tanker22|tanker22_evenly|tanker22_ramps|tanker22_ramps_evenly WIDTH_TOL SOLVES\n", argv[0]);
+    const std::string order = argc == 5 ? argv[4] : "linear";
+    if ((argc != 4 && argc != 5) || (order != "linear" && order != "riccati" && order != "corrected")) {
+        std::fprintf(stderr, "usage: %s example1|example1_lambda|ship|tanker22|tanker22_evenly|tanker22_ramps|tanker22_ramps_evenly WIDTH_TOL SOLVES [linear|riccati|corrected]\n", argv[0]);
         return 2;
     }
     const std::string which = argv[1];
     sectan::options o;
     o.width_tol = std::atof(argv[2]);
+    o.order = order == "riccati" ? sectan::bracket_order::riccati : order == "corrected" ? sectan::bracket_order::corrected : sectan::bracket_order::linear;
     const int solves = std::atoi(argv[3]);
     double sink = 0;
     if (which == "mixed" || which == "mixed_fleet") {

@@ -12,6 +12,7 @@ void add_ship(const config& c) {
     const auto times = w.times();
     const auto p = make_problem(w.resistance(), w.forcing(), 0.0, w.y0(), w.t_end(), times, w.exact(times));
     add_accuracy_sweep(c, "ship", "sectan", p, /*with_cvode*/ true, /*atol_scale*/ 1e-2);
+    add_evenly_sweep(c, "ship", p);
 }
 
 SECTAN_BENCH_SUITE("ship", add_ship);

@@ -108,7 +108,9 @@ public:
     /// docs/method.md, "Evenly spaced outputs"). Under forcing::piecewise_linear the same with
     /// y <- y E + G_m, G_m = G_0 + m D (two multiply-adds a value), restarted from the closed
     /// form every 256 steps and short of the forcing's next break, each value widened by the
-    /// rounding its steps can carry. Other segments and forcings: lower(t), upper(t).
+    /// rounding its steps can carry. A Riccati segment (piecewise-constant forcing) steps the
+    /// stepper's Moebius map y <- (A y + B) / (C y + D) + allowance, one division a value.
+    /// Other segments and forcings: lower(t), upper(t).
     void evaluate_evenly(T t_first, T dt, Eigen::Index n, Eigen::Array<T, Eigen::Dynamic, 1>& lower_out,
                          Eigen::Array<T, Eigen::Dynamic, 1>& upper_out) const {
         if (n < 0) throw invalid_argument(detail::message("evaluate_evenly: n = ", n, " must be >= 0"));
@@ -283,12 +285,20 @@ private:
             const segment<T>& s = segs[k];
             // The run of times inside segment k, short of its end (t_end returns y_end exactly).
             const T t_next = k + 1 < segs.size() ? segs[k + 1].t_start : t_end_;
-            Eigen::Index j = i + 1;
-            while (j < n && evenly_time(t_first, dt, j) < t_next && evenly_time(t_first, dt, j) < s.t_end) ++j;
+            const Eigen::Index j = run_end(t_first, dt, i, n, std::min(t_next, s.t_end));
             const Eigen::Index done = eval_recurrence(s, b, t_first, dt, i, j, out);
             for (Eigen::Index m = done; m < j; ++m) out(m) = detail::segment_value(s, forcing_, b, evenly_time(t_first, dt, m));
             i = j;
         }
+    }
+    /// The first j in (i, n] with evenly_time(j) >= limit (n: none), from an estimate corrected
+    /// both ways (the computed times are non-decreasing in j: the same j as a scan from i + 1).
+    [[nodiscard]] static Eigen::Index run_end(T t_first, T dt, Eigen::Index i, Eigen::Index n, T limit) noexcept {
+        const T guess = (limit - t_first) / dt; // NaN or huge only for a far limit: clamped
+        Eigen::Index j = guess >= T(n) ? n : guess > T(i + 1) ? static_cast<Eigen::Index>(guess) : i + 1;
+        while (j > i + 1 && !(evenly_time(t_first, dt, j - 1) < limit)) --j;
+        while (j < n && evenly_time(t_first, dt, j) < limit) ++j;
+        return j;
     }
     /// The output recurrence on the times t_first + m dt, m = i .. j-1 (out(i..j-1); the caller
     /// has checked evenly_time(i) as it is) of a linear segment with slope
@@ -303,6 +313,7 @@ private:
             return eval_linear_recurrence(s, b, t_first, dt, i, j, out);
         } else if constexpr (PiecewiseConstantForcing<F, T> && std::is_floating_point_v<T>) {
             using std::abs;
+            if (s.quad != T(0)) return eval_riccati_recurrence(s, b, t_first, dt, i, j, out);
             j = recurrence_run_end(s, t_first, dt, i, j);
             if (j == i) return i;
             const T t = evenly_time(t_first, dt, i);
@@ -337,18 +348,86 @@ private:
         }
     }
     /// The end of the run out(i..j-1) the output recurrence may step (i: none), for a linear
-    /// segment with slope >= 0: every exact time t_first + m dt (m > i) lies within 2 slack of a
-    /// computed one, so it must lie in the segment's forcing piece, after t_start (dt > 4 slack)
-    /// and before the next break (the run stops 4 slack short of it), and |y| may grow by at
-    /// most half within 2 slack (2 slack a <= 1/2: the time term's factor 1 + 4 a slack).
+    /// segment with slope >= 0 (|y| may grow by at most half within 2 slack: 2 slack a <= 1/2,
+    /// the time term's factor 1 + 4 a slack) or a Riccati segment (eval_riccati_recurrence
+    /// bounds its speed itself): every exact time t_first + m dt (m > i) lies within 2 slack of
+    /// a computed one, so it must lie in the segment's forcing piece, after t_start (dt > 4
+    /// slack) and before the next break (the run stops 4 slack short of it).
     [[nodiscard]] Eigen::Index recurrence_run_end(const segment<T>& s, T t_first, T dt, Eigen::Index i, Eigen::Index j) const {
-        if (!(s.kind == motion::moving && s.quad == T(0) && s.slope >= T(0) && j - i >= 3)) return i;
+        if (!(s.kind == motion::moving && j - i >= 3)) return i;
         const T slack = end_slack();
-        if (!(dt > T(4) * slack && T(2) * slack * s.slope <= T(0.5))) return i;
+        if (s.quad == T(0) && !(s.slope >= T(0) && T(2) * slack * s.slope <= T(0.5))) return i;
+        if (!(dt > T(4) * slack)) return i;
         const T brk = T(forcing_.next_break(s.t_start));
         if (!(s.t_end <= brk)) return i; // the tracker ends every segment at the forcing's breaks
         while (j - i >= 3 && !(evenly_time(t_first, dt, j - 1) < brk - T(4) * slack)) --j;
         return j - i < 3 ? i : j;
+    }
+    /// eval_recurrence on a Riccati segment (s.quad != 0) under piecewise-constant forcing
+    /// (docs/method.md, "Evenly spaced outputs"): the bound's flow over dt is the Moebius map of
+    /// the stepper's constant step, y <- (A y + B) / (C y + D) + sg allowance ([moebius-step],
+    /// valid for every start in a range around the segment's values). The flow is monotone in its
+    /// start, so a value on the bound's side of the exact flow stays there; the run stops where
+    /// a value leaves the range. Each value after the first also gets the time term.
+    [[nodiscard]] Eigen::Index eval_riccati_recurrence(const segment<T>& s, bound b, T t_first, T dt, Eigen::Index i,
+                                                       Eigen::Index j, Eigen::Array<T, Eigen::Dynamic, 1>& out) const {
+        using std::abs;
+        j = recurrence_run_end(s, t_first, dt, i, j);
+        if (j == i) return i;
+        const T sg = b == bound::lower ? T(-1) : T(1);
+        const auto flow = detail::riccati_flow_of(s.quad, s.slope, s.intercept, T(forcing_.piece_value(s.t_start)),
+                                                  T(forcing_.band(s.t_start)), sg);
+        // The exact flow runs between its end values (monotone), each within `rounding` of the
+        // recorded one; the margin leaves room for the steps' allowances and the time term.
+        const T scale = std::max(abs(s.y_start), abs(s.y_end));
+        const T margin = s.rounding + numeric::rounding::output_range<T> * scale + std::numeric_limits<T>::min();
+        const T y_lo = std::min(s.y_start, s.y_end) - margin, y_hi = std::max(s.y_start, s.y_end) + margin;
+        const T y_abs = scale + margin;
+        const detail::moebius_map<T> step = detail::moebius_map_of(flow, dt, y_lo, y_hi, y_abs);
+        // |y'| = |g - a y - c y^2| on the range; within 2 slack of a value's time the flow moves
+        // by at most that times 2 slack, which must stay inside the range (half the margin).
+        // The pad's own add rounds once: epsilon of |y| more.
+        const T speed = (abs(flow.g) + abs(flow.a) * y_abs + abs(flow.c) * y_abs * y_abs) * (T(1) + numeric::rounding::closed_form<T>);
+        const T time_pad = T(2) * end_slack() * speed + std::numeric_limits<T>::epsilon() * y_abs;
+        if (!(step.allowance < margin && time_pad <= margin / T(2))) return i; // also: not finite
+        // Four chains, each stepped by the map over 4 dt (the flow's own, with its own allowance),
+        // hide the division's latency; their first values come from the one-step map.
+        constexpr int chains = 4;
+        const detail::moebius_map<T> step4 = detail::moebius_map_of(flow, T(chains) * dt, y_lo, y_hi, y_abs); // 4 dt exact
+        const bool interleave = step4.allowance < margin && j - i > 2 * chains;
+        const T pad = sg * time_pad;
+        // Outside the range the allowance does not hold (for that step's |y|, or the next
+        // step's start): that value and the rest pointwise.
+        const auto in_range = [y_lo, y_hi](T y) { return y >= y_lo && y <= y_hi; };
+        T z[chains]; // the chains' values, without the time term
+        z[0] = detail::segment_value(s, forcing_, b, evenly_time(t_first, dt, i));
+        out(i) = z[0];
+        if (!in_range(z[0])) return i + 1;
+        Eigen::Index m = i + 1;
+        for (T y = z[0]; m < (interleave ? i + chains : j); ++m) {
+            y = detail::moebius_end(y, step, sg);
+            if (!in_range(y)) return m;
+            if (interleave) z[m - i] = y; // m - i < chains
+            out(m) = y + pad;
+        }
+        if (!interleave) return j;
+        // Value m = i + r + 4 n comes from chain r; unrolled so that the four divisions overlap
+        // (a value out of range ends the run at the first of its four).
+        T z0 = z[0], z1 = z[1], z2 = z[2], z3 = z[3];
+        for (; m + chains <= j; m += chains) {
+            const T n0 = detail::moebius_end(z0, step4, sg), n1 = detail::moebius_end(z1, step4, sg);
+            const T n2 = detail::moebius_end(z2, step4, sg), n3 = detail::moebius_end(z3, step4, sg);
+            if (!(in_range(n0) & in_range(n1) & in_range(n2) & in_range(n3))) return m;
+            out(m) = n0 + pad, out(m + 1) = n1 + pad, out(m + 2) = n2 + pad, out(m + 3) = n3 + pad;
+            z0 = n0, z1 = n1, z2 = n2, z3 = n3;
+        }
+        z[0] = z0, z[1] = z1, z[2] = z2;
+        for (int r = 0; m < j; ++m, ++r) {
+            const T y = detail::moebius_end(z[r], step4, sg);
+            if (!in_range(y)) return m;
+            out(m) = y + pad;
+        }
+        return j;
     }
     /// eval_recurrence under forcing::piecewise_linear (docs/method.md, "Evenly spaced outputs"):
     /// on the segment's piece F is the line L = f0 + f1 (t - t_start) of local(t_start) (the

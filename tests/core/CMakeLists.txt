@@ -13,6 +13,7 @@ sectan_add_test(test_core_errors SOURCES test_errors.cpp LABELS core)
 # build-essential on Debian).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     sectan_add_test(test_core_riccati SOURCES test_riccati.cpp LIBRARIES quadmath LABELS core)
+    sectan_add_test(test_core_evenly_riccati SOURCES test_evenly_riccati.cpp LIBRARIES quadmath LABELS core)
 endif()
 sectan_add_test(test_core_local_models SOURCES test_local_models.cpp LABELS core)
 sectan_add_test(test_core_property SOURCES test_property.cpp LABELS core property TIMEOUT 600)

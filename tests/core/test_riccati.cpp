@@ -4,13 +4,12 @@
 // quadratics, y^2 exactness, the fallbacks, and the measured segment exponent (a printout and
 // a bound on it, not a timing).
 #include "log_slope.hpp"
+#include "riccati_reference.hpp"
 #include "sectan_catch.hpp"
 #include "two_orders.hpp"
 
 #include <sectan/engine/engine.hpp>
 #include <sectan/sectan.hpp>
-
-#include <quadmath.h>
 
 #include <cmath>
 #include <cstdio>
@@ -19,26 +18,7 @@
 
 namespace {
 
-__extension__ typedef __float128 quad;
-
-// y' = g - a y - c y^2 from y_s, in quad precision, by the textbook case formulas.
-quad reference(double c_, double a_, double g_, double ys_, double tau_) {
-    const quad c = c_, a = a_, g = g_, ys = ys_, tau = tau_;
-    const quad disc = a * a + 4 * c * g;
-    if (c == 0) { // linear
-        const quad e = expq(-a * tau);
-        return ys * e + g * (1 - e) / a;
-    }
-    if (disc > 0) { // Bernoulli form around the stable equilibrium
-        const quad lam = sqrtq(disc), ye = (-a + lam) / (2 * c), u0 = ys - ye;
-        const quad e = expq(-lam * tau);
-        return ye + u0 * e / (1 + c * u0 * (1 - e) / lam);
-    }
-    const quad yv = -a / (2 * c);
-    if (disc == 0) return yv + 1 / (1 / (ys - yv) + c * tau);
-    const quad s = sqrtq(-disc) / (2 * c), w = sqrtq(-disc) / 2; // y = yv - s tan(w tau - theta0)
-    return yv + s * tanq(atanq((ys - yv) / s) - w * tau);
-}
+using sectan_test::quad;
 
 struct flow_case {
     double c, a, g, ys;
@@ -110,7 +90,7 @@ TEST_CASE("riccati_flow: value and allowance against a quad-precision reference 
                 continue;
             }
             const double y = f.value(k.ys, tt.t);
-            const double ref = static_cast<double>(reference(k.c, k.a, k.g, k.ys, tau));
+            const double ref = static_cast<double>(sectan_test::riccati_reference(k.c, k.a, k.g, k.ys, tau));
             if (!std::isfinite(ref) || std::abs(ref) > 1e6) continue; // past a blow-up
             const double allow = f.allowance(k.ys, tt.t, tt.err, std::max(std::abs(k.ys), std::abs(y)) * 1.01);
             INFO("c = " << k.c << ", a = " << k.a << ", g = " << k.g << ", y_s = " << k.ys << ", tau = " << tau << ": y = " << y
@@ -199,14 +179,14 @@ TEST_CASE("y^2 under the Riccati order: exact up to rounding, one segment per fo
         for (std::size_t k = 0; k < times.size(); ++k) {
             for (int i = 1; i <= 10; ++i) {
                 const double tau = 0.1 * i, t = times[k] + tau;
-                const quad v = reference(0.5, 0.0, values[k], static_cast<double>(yq), tau);
+                const quad v = sectan_test::riccati_reference(0.5, 0.0, values[k], static_cast<double>(yq), tau);
                 y = static_cast<double>(v);
                 if (t <= 8.0) {
                     CHECK(sol.lower(t) <= y + 1e-15 * y);
                     CHECK(y - 1e-15 * y <= sol.upper(t));
                 }
             }
-            yq = reference(0.5, 0.0, values[k], static_cast<double>(yq), 1.0);
+            yq = sectan_test::riccati_reference(0.5, 0.0, values[k], static_cast<double>(yq), 1.0);
         }
         (void)y;
     }

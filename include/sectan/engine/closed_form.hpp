@@ -43,6 +43,33 @@ template <class T>
     return numeric::riccati_flow<T>::make(q2, q1, g + sg * (numeric::rounding::riccati_input<T> * (abs(force) + abs(band) + abs(intercept))));
 }
 
+/// One bound's step of length dt of a Riccati flow: y -> (a y + b) / (c y + d) + sg allowance,
+/// riccati.hpp's value() regrouped (a = 1 - T q1/2, b = T g, c = T q2, d = 1 + T q1/2, T =
+/// t_of(dt)): two multiply-adds, a division and an add a step, for the stepper's constant step
+/// (engine/moebius.hpp) and a solution's evenly spaced outputs.
+template <class T>
+struct moebius_map {
+    T a, b, c, d, allowance;
+};
+
+/// The step of `flow` over dt, its allowance valid for every start in [y_min, y_max] and |y| <=
+/// y_abs over the step ([moebius-step]); +inf where it cannot be bounded (a pole of the map in
+/// the step, the tan branch too long, t_of without a bound).
+template <class T>
+[[nodiscard]] inline moebius_map<T> moebius_map_of(const numeric::riccati_flow<T>& flow, T dt, T y_min, T y_max, T y_abs) noexcept {
+    const auto tt = flow.t_of(dt);
+    const T h = flow.a / T(2);
+    const T allowance = flow.allowance_on(y_min, y_max, tt.t, tt.err, y_abs, numeric::rounding::moebius_step<T>);
+    return {numeric::multiply_add(-tt.t, h, T(1)), tt.t * flow.g, tt.t * flow.c, numeric::multiply_add(tt.t, h, T(1)), allowance};
+}
+
+/// The end value of a step from y (sg = -1 lower, +1 upper): one arithmetic wherever it runs
+/// (stepper, its trackers' path, fleet, evenly spaced outputs), so all agree bit for bit.
+template <class T>
+[[nodiscard]] inline T moebius_end(T y, const moebius_map<T>& m, T sg) noexcept {
+    return numeric::multiply_add(m.a, y, m.b) / numeric::multiply_add(m.c, y, m.d) + sg * m.allowance;
+}
+
 /// Value of a recorded segment at t (outward: lower bounds round down, upper bounds up).
 template <class T, class F>
 [[nodiscard]] inline T segment_value(const segment<T>& s, const F& f, bound side, T t) {

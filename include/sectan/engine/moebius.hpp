@@ -32,12 +32,6 @@
 
 namespace sectan::detail {
 
-/// One bound's step: y -> (a y + b) / (c y + d) + sg allowance.
-template <class T>
-struct moebius_map {
-    T a, b, c, d, allowance;
-};
-
 /// Both bounds' steps of length dt in one Riccati cell under forcing F, for starts in
 /// [y_min, y_max] (the padded cell); valid when the end value lies strictly between dn and up.
 template <class T>
@@ -48,13 +42,6 @@ struct moebius_step {
     [[nodiscard]] constexpr const moebius_map<T>& map(bound b) const noexcept { return b == bound::lower ? lower : upper; }
 };
 
-/// The end value of a step from y (sg = -1 lower, +1 upper): one arithmetic wherever it runs
-/// (stepper, its trackers' path, fleet), so all agree bit for bit.
-template <class T>
-[[nodiscard]] inline T moebius_end(T y, const moebius_map<T>& m, T sg) noexcept {
-    return numeric::multiply_add(m.a, y, m.b) / numeric::multiply_add(m.c, y, m.d) + sg * m.allowance;
-}
-
 /// The step of Riccati cell c (q2 != 0) for forcing `force` and length dt: a pure function of
 /// its arguments.
 template <class T>
@@ -64,12 +51,9 @@ template <class T>
     const T y_abs = std::max(abs(y_min), abs(y_max)) + eta; // every value of the step, with its allowance
     bool usable = true;
     auto map = [&](bound b, T sg) {
-        const auto flow = riccati_flow_of(c.q2, c.q1, c.q_intercept(b), force, T(0), sg);
-        const auto tt = flow.t_of(dt);
-        const T h = flow.a / T(2);
-        const T allowance = flow.allowance_on(y_min, y_max, tt.t, tt.err, y_abs, numeric::rounding::moebius_step<T>);
-        usable = usable && allowance <= eta / T(8);
-        return moebius_map<T>{numeric::multiply_add(-tt.t, h, T(1)), tt.t * flow.g, tt.t * flow.c, numeric::multiply_add(tt.t, h, T(1)), allowance};
+        const auto m = moebius_map_of(riccati_flow_of(c.q2, c.q1, c.q_intercept(b), force, T(0), sg), dt, y_min, y_max, y_abs);
+        usable = usable && m.allowance <= eta / T(8);
+        return m;
     };
     const moebius_map<T> lo = map(bound::lower, T(-1)), hi = map(bound::upper, T(1));
     return {lo, hi, c.level_up(), c.level_down(), y_min, y_max, usable};

@@ -94,6 +94,11 @@ inline const T riccati_input = T(8) * unit_roundoff<T>;
 /// (a rounding each), N = A y + B and Dn = C y + D (two each) against N's and Dn's terms.
 template <class T>
 inline const T moebius_step = T(16) * unit_roundoff<T>;
+/// [output-range] the range a Riccati segment's output recurrence may step in, beyond the
+/// segment's values and their rounding: relative to the larger end value (room for the steps'
+/// allowances and the time term; where a value leaves it, the rest of the run is pointwise).
+template <class T>
+inline const T output_range = T(1 << 20) * unit_roundoff<T>;
 /// [quadratic] a cell's quadratics: R at three points minus c y^2 + a y, their spread.
 template <class T>
 inline const T quadratic = T(64) * unit_roundoff<T>;
