@@ -110,7 +110,8 @@ public:
     /// form every 256 steps and short of the forcing's next break, each value widened by the
     /// rounding its steps can carry. A Riccati segment (piecewise-constant forcing) steps the
     /// stepper's Moebius map y <- (A y + B) / (C y + D) + allowance, one division a value.
-    /// Other segments and forcings: lower(t), upper(t).
+    /// Other segments and forcings: lower(t), upper(t). Under the corrected order each value is
+    /// also intersected with the corrected bracket at its computed time, as lower(t)/upper(t) are.
     void evaluate_evenly(T t_first, T dt, Eigen::Index n, Eigen::Array<T, Eigen::Dynamic, 1>& lower_out,
                          Eigen::Array<T, Eigen::Dynamic, 1>& upper_out) const {
         if (n < 0) throw invalid_argument(detail::message("evaluate_evenly: n = ", n, " must be >= 0"));
@@ -290,6 +291,8 @@ private:
             for (Eigen::Index m = done; m < j; ++m) out(m) = detail::segment_value(s, forcing_, b, evenly_time(t_first, dt, m));
             i = j;
         }
+        if (!corrected_.empty()) // as lower(t)/upper(t): at the computed time
+            for (Eigen::Index i = 0; i < n; ++i) out(i) = intersect(b, out(i), checked_time(evenly_time(t_first, dt, i)));
     }
     /// The first j in (i, n] with evenly_time(j) >= limit (n: none), from an estimate corrected
     /// both ways (the computed times are non-decreasing in j: the same j as a scan from i + 1).

@@ -80,7 +80,11 @@ TEST_CASE("evaluate_evenly brackets the exact solution and agrees with lower/upp
 TEST_CASE("evaluate_evenly is lower/upper for other forcings, and checks its input", "[evenly]") {
     sectan::options o;
     o.width_tol = 1e-4;
+    // The corrected order: lower/upper are also bounded by its steps, and so is evaluate_evenly.
+    const bool corrected = GENERATE(false, true);
+    if (corrected) o.order = sectan::bracket_order::corrected;
     const auto sol = sectan::solve(sectan::power_law<double>{1.0, 2.0}, sectan::forcing::polynomial<double>{{1.0, 0.0, 1.0}}, 0.0, 4.0, 4.0, o);
+    REQUIRE(sol.corrected_steps().empty() == !corrected);
     Eigen::ArrayXd lo, hi;
     sol.evaluate_evenly(0.0, 0.01, 401, lo, hi);
     for (Eigen::Index i = 0; i < 401; ++i) {
