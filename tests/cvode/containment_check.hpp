@@ -16,6 +16,8 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -40,6 +42,7 @@ struct verdict {
     std::size_t checks = 0;
     double max_width = 0;  // widest bracket seen (to show what the check was against)
     std::size_t quadratic_segments = 0;  // segments on Riccati quadratics (bracket_order::riccati)
+    std::size_t evenly_checks = 0;  // evaluate_evenly's outputs checked (forcing constant or linear on pieces)
 };
 
 /// An exact solution and a bound on the rounding error of evaluating it.
@@ -91,27 +94,50 @@ inline sectan::cvode::options reference_options() {
     return o;
 }
 
+/// The reference at `times` (values, error bounds): the exact solution where the problem was
+/// built with one, else CVODE (which may throw).
+template <class R, class F>
+std::pair<std::vector<double>, std::vector<double>> reference_at(const problem& p, const R& r, const F& f, sectan::cvode::solver& cv,
+                                                                 const std::vector<double>& times) {
+    std::vector<double> y(times.size()), eps(times.size());
+    if (!p.closed_form_reference) {
+        auto ref = cv.reference(r, f, p.t0, p.y0, times, reference_options());
+        return {std::move(ref.values), std::move(ref.error_bound)};
+    }
+    for (std::size_t i = 0; i < times.size(); ++i) {
+        const auto ex = exact_solution(p, times[i]);
+        y[i] = ex->y;
+        eps[i] = ex->error;
+    }
+    return {y, eps};
+}
+
+/// The outputs evaluate_evenly is checked at: 201 evenly spaced times on [t0, t_end], computed
+/// as it computes them (the last one, if rounding puts it past t_end, is taken as t_end there too).
+inline constexpr Eigen::Index evenly_outputs = 201;
+inline std::vector<double> evenly_grid(const problem& p) {
+    const double dt = (p.t_end - p.t0) / double(evenly_outputs - 1);
+    std::vector<double> ts(evenly_outputs);
+    for (Eigen::Index k = 0; k < evenly_outputs; ++k)
+        ts[static_cast<std::size_t>(k)] = std::min(k == 0 ? p.t0 : sectan::numeric::multiply_add(double(k), dt, p.t0), p.t_end);
+    return ts;
+}
+
 template <class R, class F>
 verdict check_with(const problem& p, const R& r, const F& f, sectan::cvode::solver& cv,
                    sectan::bracket_order order = sectan::bracket_order::linear) {
     verdict v;
-    std::vector<double> reference(p.times.size()), eps(p.times.size());
-    if (p.closed_form_reference) {
-        for (std::size_t i = 0; i < p.times.size(); ++i) {
-            const auto ex = exact_solution(p, p.times[i]);
-            reference[i] = ex->y;
-            eps[i] = ex->error;
-        }
-    } else {
-        try {
-            auto ref = cv.reference(r, f, p.t0, p.y0, p.times, reference_options());
-            reference = std::move(ref.values);
-            eps = std::move(ref.error_bound);
-        } catch (const std::exception& e) {
-            v.result = status::reference_error;
-            v.detail = std::string("  sectan::cvode::reference threw: ") + e.what() + "\n";
-            return v;
-        }
+    // evaluate_evenly runs its output recurrences under forcing constant or linear on pieces:
+    // there it is checked too, on its own grid.
+    constexpr bool evenly = sectan::PiecewiseConstantForcing<F, double> || std::is_same_v<F, sectan::forcing::piecewise_linear<double>>;
+    std::vector<double> reference, eps, grid = evenly ? evenly_grid(p) : std::vector<double>{}, grid_ref, grid_eps;
+    try {
+        std::tie(reference, eps) = reference_at(p, r, f, cv, p.times);
+        if (evenly) std::tie(grid_ref, grid_eps) = reference_at(p, r, f, cv, grid);
+    } catch (const std::exception& e) {
+        v.result = status::reference_error;
+        v.detail = std::string("  sectan::cvode::reference threw: ") + e.what() + "\n";
+        return v;
     }
     sectan::options o;
     o.order = order;
@@ -147,6 +173,19 @@ verdict check_with(const problem& p, const R& r, const F& f, sectan::cvode::solv
                     v.result = status::violation;
                     out << "  at times[" << i << "] = " << t << ": exact = " << ex->y << " outside [" << lo << ", "
                         << hi << "]\n";
+                }
+            }
+        }
+        if (evenly) {
+            Eigen::ArrayXd lo, hi;
+            sol.evaluate_evenly(p.t0, (p.t_end - p.t0) / double(evenly_outputs - 1), evenly_outputs, lo, hi);
+            for (Eigen::Index k = 0; k < evenly_outputs; ++k) {
+                const auto i = static_cast<std::size_t>(k);
+                ++v.evenly_checks;
+                if (!(lo(k) - grid_eps[i] <= grid_ref[i] && grid_ref[i] <= hi(k) + grid_eps[i])) {
+                    v.result = status::violation;
+                    out << "  evaluate_evenly at t = " << grid[i] << " (output " << k << "): lower = " << lo(k)
+                        << ", reference = " << grid_ref[i] << ", upper = " << hi(k) << ", eps = " << grid_eps[i] << '\n';
                 }
             }
         }

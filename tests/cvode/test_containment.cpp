@@ -25,7 +25,7 @@ TEST_CASE("containment campaign: the CVODE reference lies inside every bracket",
     std::array<std::array<std::uint64_t, containment::forcing_kinds>, containment::resistance_kinds> coverage{};
     std::map<containment::status, std::uint64_t> outcomes;
     std::map<std::string, std::uint64_t> kinds;  // failures grouped by message, numbers removed
-    std::uint64_t checks = 0, reports = 0;
+    std::uint64_t checks = 0, evenly_checks = 0, reports = 0;
     double slowest = 0;
     std::uint64_t slowest_index = first;
     const auto start = std::chrono::steady_clock::now();
@@ -43,6 +43,7 @@ TEST_CASE("containment campaign: the CVODE reference lies inside every bracket",
         ++coverage[static_cast<int>(p.r.kind)][static_cast<int>(p.f.kind)];
         ++outcomes[v.result];
         checks += v.checks;
+        evenly_checks += v.evenly_checks;
         if (v.result != containment::status::ok) ++kinds[std::string(containment::name(v.result)) + ": " + containment::gist(v.detail)];
         if (progress > 0 && (i + 1 - first) % progress == 0) {
             const double so_far = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -60,7 +61,7 @@ TEST_CASE("containment campaign: the CVODE reference lies inside every bracket",
     const double total_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
     std::cout << "containment: seed " << seed << ", problems [" << first << ", " << first + count << "), " << checks
-              << " output checks, " << total_time << " s (slowest: problem " << slowest_index << ", " << slowest << " s)\n";
+              << " output checks and " << evenly_checks << " of evaluate_evenly, " << total_time << " s (slowest: problem " << slowest_index << ", " << slowest << " s)\n";
     for (const auto& [family, n] : families) std::cout << "  " << family << ": " << n << '\n';
     containment::print_tally(outcomes, kinds);
 
@@ -71,6 +72,7 @@ TEST_CASE("containment campaign: the CVODE reference lies inside every bracket",
     CHECK(outcomes[containment::status::reference_error] == 0);
     CHECK(outcomes[containment::status::reference_inexact] == 0);
     CHECK(checks > 0);
+    CHECK(evenly_checks > 0); // the output recurrences are really checked
     if (count >= 5000) {
         // Every resistance family meets every forcing family (the generator's coverage).
         for (int r = 0; r < containment::resistance_kinds; ++r)

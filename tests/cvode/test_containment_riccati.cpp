@@ -18,7 +18,7 @@ TEST_CASE("containment campaign, Riccati order: the reference lies inside every 
     sectan::cvode::solver cv;
     std::map<containment::status, std::uint64_t> outcomes;
     std::map<std::string, std::uint64_t> kinds;
-    std::uint64_t problems = 0, with_quadratics = 0, checks = 0, reports = 0, quadratic_segments = 0;
+    std::uint64_t problems = 0, with_quadratics = 0, checks = 0, evenly_checks = 0, reports = 0, quadratic_segments = 0;
     for (std::uint64_t i = first; i < first + count; ++i) {
         const containment::problem p = containment::make_problem(seed, i);
         if (p.f.kind != containment::forcing_kind::constant && p.f.kind != containment::forcing_kind::engine_orders) continue;
@@ -26,6 +26,7 @@ TEST_CASE("containment campaign, Riccati order: the reference lies inside every 
         const containment::verdict v = containment::check(p, cv, sectan::bracket_order::riccati);
         ++outcomes[v.result];
         checks += v.checks;
+        evenly_checks += v.evenly_checks;
         quadratic_segments += v.quadratic_segments;
         with_quadratics += v.quadratic_segments > 0;
         if (v.result != containment::status::ok) ++kinds[std::string(containment::name(v.result)) + ": " + containment::gist(v.detail)];
@@ -36,12 +37,13 @@ TEST_CASE("containment campaign, Riccati order: the reference lies inside every 
     }
     std::cout << "containment (riccati): seed " << seed << ", problems [" << first << ", " << first + count << "): " << problems
               << " with piecewise-constant forcing, " << with_quadratics << " of them on quadratics (" << quadratic_segments
-              << " segments), " << checks << " output checks\n";
+              << " segments), " << checks << " output checks and " << evenly_checks << " of evaluate_evenly\n";
     containment::print_tally(outcomes, kinds);
     CHECK(outcomes[containment::status::violation] == 0);
     CHECK(outcomes[containment::status::engine_error] == 0);
     CHECK(outcomes[containment::status::reference_error] == 0);
     CHECK(outcomes[containment::status::reference_inexact] == 0);
     CHECK(problems > 0);
+    CHECK(evenly_checks == problems * containment::evenly_outputs); // every problem: forcing constant on pieces
     CHECK(with_quadratics * 2 > problems); // the order is really exercised
 }
