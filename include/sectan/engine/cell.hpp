@@ -94,15 +94,15 @@ template <class T>
 
 /// The Riccati quadratics of cell c (see the file comment), kept only where finite, increasing
 /// on the padded cell and tighter than the lines; never on a cell at the end of the domain (its
-/// domain hold uses the lines).
+/// domain hold uses the lines). r0, r2: R at the padded ends (make_cell has them).
 template <class T, class R>
-void add_quadratics(const R& r, cell<T>& c) {
+void add_quadratics(const R& r, cell<T>& c, T r0, T r2) {
     using std::abs;
     if (c.pad_lo == T(0)) return;
     const T y0 = c.padded_lo(), y2 = c.padded_hi(), y1 = y0 + (y2 - y0) / T(2);
     const T m3 = third_derivative_bound_of<R, T>(r, y0, y2);
     if (!is_finite(m3)) return;
-    const T r0 = T(r.value(y0)), r1 = T(r.value(y1)), r2 = T(r.value(y2));
+    const T r1 = T(r.value(y1));
     const T d01 = (r1 - r0) / (y1 - y0), d12 = (r2 - r1) / (y2 - y1);
     const T q2 = (d12 - d01) / (y2 - y0), q1 = d01 - q2 * (y0 + y1);
     auto g = [&](T y, T ry) { return ry - (q2 * y + q1) * y; };
@@ -143,8 +143,10 @@ template <class T, class R>
     c.slope = a;
     auto g = [&](T y) { return T(r.value(y)) - a * y; };
     const std::array<T, 4> ys = {lo - c.pad_lo, lo, hi, hi + c.pad_hi};
+    // R at the padded ends (also the quadratics' outer nodes); at lo and hi it is known.
+    const std::array<T, 4> rs = {T(r.value(ys[0])), rlo, rhi, T(r.value(ys[3]))};
     std::array<T, 4> gs{};
-    for (std::size_t i = 0; i < 4; ++i) gs[i] = g(ys[i]);
+    for (std::size_t i = 0; i < 4; ++i) gs[i] = rs[i] - a * ys[i];
     const T gmax = *std::max_element(gs.begin(), gs.end());
     const T gmin = *std::min_element(gs.begin(), gs.end());
     const T margin = rounding::line<T> * (abs(rlo) + abs(rhi) + abs(a) * (abs(lo) + abs(hi) + T(2) * pad));
@@ -187,7 +189,7 @@ template <class T, class R>
         break;
     }
     if constexpr (std::is_floating_point_v<T>)
-        if (riccati) add_quadratics(r, c);
+        if (riccati) add_quadratics(r, c, rs[0], rs[3]);
     return c;
 }
 

@@ -47,10 +47,10 @@ public:
             const bool on_split = is_split(y0) || y0 == domain_min_;
             if (on_split && !(direction < T(0))) {
                 lo = y0;
-                hi = grow_from(y0, +1, initial_width(y0));
+                hi = grow_from(y0, +1, initial_width(y0)).edge;
             } else if (on_split) {
                 hi = y0;
-                lo = grow_from(y0, -1, initial_width(y0));
+                lo = grow_from(y0, -1, initial_width(y0)).edge;
             } else {
                 const T h = width_at(y0);
                 lo = std::max(y0 - h / T(2), split_below(y0));
@@ -74,7 +74,7 @@ public:
         if (k + 1 - first_ < static_cast<int>(cells_.size())) return k + 1;
         check_size();
         const T lo = cells_.back().hi;
-        cells_.push_back(make(lo, adaptive() ? grow_from(lo, +1, cells_.back().hi - cells_.back().lo) : edge_above(lo)));
+        cells_.push_back(adaptive() ? checked(grow_from(lo, +1, cells_.back().hi - cells_.back().lo).built) : make(lo, edge_above(lo)));
         return k + 1;
     }
     /// The neighbour below cell k; only when has_below(k).
@@ -82,7 +82,7 @@ public:
         if (k - 1 >= first_) return k - 1;
         check_size();
         const T hi = cells_.front().lo;
-        cells_.push_front(make(adaptive() ? grow_from(hi, -1, cells_.front().hi - cells_.front().lo) : edge_below(hi), hi));
+        cells_.push_front(adaptive() ? checked(grow_from(hi, -1, cells_.front().hi - cells_.front().lo).built) : make(edge_below(hi), hi));
         --first_;
         return k - 1;
     }
@@ -146,9 +146,17 @@ private:
                                         cells_.back().hi, "]): the bounds grow without limit (finite-time blow-up?)"));
     }
     [[nodiscard]] cell<T> make(T lo, T hi) const {
+        check_ends(lo, hi);
+        return make_cell(r_, lo, hi, domain_min_, scale_, riccati);
+    }
+    /// c, once its ends are checked as make() checks them (a cell grow_from built already).
+    [[nodiscard]] static const cell<T>& checked(const cell<T>& c) {
+        check_ends(c.lo, c.hi);
+        return c;
+    }
+    static void check_ends(T lo, T hi) {
         if (!is_finite(lo) || !is_finite(hi) || !(lo < hi))
             throw blow_up_error(message("cannot build a sub-interval [", lo, ", ", hi, "]: the bounds left the representable range"));
-        return make_cell(r_, lo, hi, domain_min_, scale_, riccati);
     }
     [[nodiscard]] bool is_split(T y) const { return std::binary_search(splits_.begin(), splits_.end(), y); }
     [[nodiscard]] T split_above(T y) const {
@@ -224,17 +232,23 @@ private:
             h *= T(2);
         return h;
     }
+    /// A grown cell: its far edge, and the cell itself (make() of the same ends, built already).
+    struct grown {
+        T edge;
+        cell<T> built;
+    };
     /// The far edge of a cell that starts at `from`, goes in direction dir (+1/-1) and is about
     /// as wide as the strip target allows. The strip grows like h^2, so a square-root update
     /// from the neighbour's width (`guess`) lands in a step or two.
-    [[nodiscard]] T grow_from(T from, int dir, T guess) {
+    [[nodiscard]] grown grow_from(T from, int dir, T guess) {
         using std::sqrt;
         const T limit = dir > 0 ? split_above(from) : split_below(from);
         auto far = [&](T h) { return dir > 0 ? std::min(from + h, limit) : std::max(from - h, limit); };
+        cell<T> built{}; // the cell of the last strip() call
         auto strip = [&](T h) {
             const T e = far(h);
-            return dir > 0 ? make_cell(r_, from, e, domain_min_, scale_, riccati).strip(horizon_)
-                           : make_cell(r_, e, from, domain_min_, scale_, riccati).strip(horizon_);
+            built = dir > 0 ? make_cell(r_, from, e, domain_min_, scale_, riccati) : make_cell(r_, e, from, domain_min_, scale_, riccati);
+            return built.strip(horizon_);
         };
         using std::cbrt;
         auto root = [&](T x) { // the strip ~ h^3 (Riccati) or h^2
@@ -257,6 +271,7 @@ private:
             s = strip(h);
         }
         if (i == 400) throw curvature_error(message("no sub-interval next to y = ", from, " reaches the strip width ", target_));
+        cell<T> kept = built; // the cell of width h
         // Riccati cells where R''' is 0 or tiny are exact up to rounding, which grows with the
         // cell: no wider than twice the distance from 0, so the bracket stays at rounding level.
         const T h_cap = riccati ? T(2) * std::max(abs_of(from), scale_) : infinity<T>;
@@ -275,8 +290,9 @@ private:
             }
             h = h2;
             s = s2;
+            kept = built;
         }
-        return far(h);
+        return {far(h), kept};
     }
 
     R r_;
