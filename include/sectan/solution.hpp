@@ -268,7 +268,7 @@ private:
         return i == 0 ? t_first : numeric::multiply_add(T(i), dt, t_first);
     }
 
-    /// Steps of the piecewise-linear output recurrence between two closed-form values.
+    /// Steps of the piecewise-linear and Riccati output recurrences between two closed-form values.
     static constexpr Eigen::Index output_anchor = 256;
 
     /// evaluate_evenly for one bound (times already checked).
@@ -397,38 +397,45 @@ private:
         // hide the division's latency; their first values come from the one-step map.
         constexpr int chains = 4;
         const detail::moebius_map<T> step4 = detail::moebius_map_of(flow, T(chains) * dt, y_lo, y_hi, y_abs); // 4 dt exact
-        const bool interleave = step4.allowance < margin && j - i > 2 * chains;
+        const bool interleave = step4.allowance < margin;
         const T pad = sg * time_pad;
         // Outside the range the allowance does not hold (for that step's |y|, or the next
         // step's start): that value and the rest pointwise.
         const auto in_range = [y_lo, y_hi](T y) { return y >= y_lo && y <= y_hi; };
-        T z[chains]; // the chains' values, without the time term
-        z[0] = detail::segment_value(s, forcing_, b, evenly_time(t_first, dt, i));
-        out(i) = z[0];
-        if (!in_range(z[0])) return i + 1;
-        Eigen::Index m = i + 1;
-        for (T y = z[0]; m < (interleave ? i + chains : j); ++m) {
-            y = detail::moebius_end(y, step, sg);
-            if (!in_range(y)) return m;
-            if (interleave) z[m - i] = y; // m - i < chains
-            out(m) = y + pad;
-        }
-        if (!interleave) return j;
-        // Value m = i + r + 4 n comes from chain r; unrolled so that the four divisions overlap
-        // (a value out of range ends the run at the first of its four).
-        T z0 = z[0], z1 = z[1], z2 = z[2], z3 = z[3];
-        for (; m + chains <= j; m += chains) {
-            const T n0 = detail::moebius_end(z0, step4, sg), n1 = detail::moebius_end(z1, step4, sg);
-            const T n2 = detail::moebius_end(z2, step4, sg), n3 = detail::moebius_end(z3, step4, sg);
-            if (!(in_range(n0) & in_range(n1) & in_range(n2) & in_range(n3))) return m;
-            out(m) = n0 + pad, out(m + 1) = n1 + pad, out(m + 2) = n2 + pad, out(m + 3) = n3 + pad;
-            z0 = n0, z1 = n1, z2 = n2, z3 = n3;
-        }
-        z[0] = z0, z[1] = z1, z[2] = z2;
-        for (int r = 0; m < j; ++m, ++r) {
-            const T y = detail::moebius_end(z[r], step4, sg);
-            if (!in_range(y)) return m;
-            out(m) = y + pad;
+        // Restarted from the closed form every output_anchor steps, so the allowances carried
+        // stay that many steps' worth however long the run (a stable flow contracts them only
+        // over ~1/(a dt) steps).
+        for (Eigen::Index c = i; c < j; c += output_anchor + 1) {
+            const Eigen::Index c_end = std::min(j, c + output_anchor + 1);
+            const bool chunk_interleave = interleave && c_end - c > 2 * chains;
+            T z[chains]; // the chains' values, without the time term
+            z[0] = detail::segment_value(s, forcing_, b, evenly_time(t_first, dt, c));
+            out(c) = z[0];
+            if (!in_range(z[0])) return c + 1;
+            Eigen::Index m = c + 1;
+            for (T y = z[0]; m < (chunk_interleave ? c + chains : c_end); ++m) {
+                y = detail::moebius_end(y, step, sg);
+                if (!in_range(y)) return m;
+                if (chunk_interleave) z[m - c] = y; // m - c < chains
+                out(m) = y + pad;
+            }
+            if (!chunk_interleave) continue;
+            // Value m = c + r + 4 n comes from chain r; unrolled so that the four divisions
+            // overlap (a value out of range ends the run at the first of its four).
+            T z0 = z[0], z1 = z[1], z2 = z[2], z3 = z[3];
+            for (; m + chains <= c_end; m += chains) {
+                const T n0 = detail::moebius_end(z0, step4, sg), n1 = detail::moebius_end(z1, step4, sg);
+                const T n2 = detail::moebius_end(z2, step4, sg), n3 = detail::moebius_end(z3, step4, sg);
+                if (!(in_range(n0) & in_range(n1) & in_range(n2) & in_range(n3))) return m;
+                out(m) = n0 + pad, out(m + 1) = n1 + pad, out(m + 2) = n2 + pad, out(m + 3) = n3 + pad;
+                z0 = n0, z1 = n1, z2 = n2, z3 = n3;
+            }
+            z[0] = z0, z[1] = z1, z[2] = z2;
+            for (int r = 0; m < c_end; ++m, ++r) {
+                const T y = detail::moebius_end(z[r], step4, sg);
+                if (!in_range(y)) return m;
+                out(m) = y + pad;
+            }
         }
         return j;
     }
