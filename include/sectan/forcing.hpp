@@ -314,7 +314,27 @@ struct piecewise_constant {
     void validate() const { detail_pw::validate_table(times, values, "forcing::piecewise_constant"); }
 };
 
+} // namespace forcing
+
+namespace detail {
+/// forcing::piecewise_linear's piece as local() gives it: the rounded line L of the piece (value
+/// and slope computed from the table) and, as its band, piecewise_linear::local_rounding, a
+/// bound on |L - F| ([local-line]). The error is u of the table values, not of F, so where F
+/// passes near 0 between large values only the band makes the bounds hold under F itself.
+template <class T>
+struct table_line : forcing::linear<T> {
+    T rounding; ///< local_rounding of the piece
+    [[nodiscard]] T band(T) const noexcept { return rounding; }
+    /// F'' = 0 on the piece (the corrected order's enclosure, as for forcing::linear).
+    [[nodiscard]] range<T> second_derivative_range_on(T, T) const noexcept { return {T(0), T(0)}; }
+};
+} // namespace detail
+
+namespace forcing {
+
 /// Sampled thrust: linear interpolation between (times[i], values[i]); end values held outside.
+/// Each piece carries the band local_rounding (the rounding of its line against the table's exact
+/// interpolant), so the bounds hold under the exact interpolant.
 template <class T = double>
 struct piecewise_linear {
     using scalar_type = T;
@@ -327,13 +347,17 @@ struct piecewise_linear {
     }
     [[nodiscard]] T response(T a, T tk, T tau) const { return local(tk).response(a, tk, tau); }
     /// The piece holding t as a lighter model (the engine works on it between two breaks).
-    [[nodiscard]] linear<T> local(T t) const noexcept { return {(*this)(t), slope(detail_pw::piece(times, t), t), t}; }
+    [[nodiscard]] detail::table_line<T> local(T t) const noexcept {
+        return {{(*this)(t), slope(detail_pw::piece(times, t), t), t}, local_rounding(t)};
+    }
+    /// Padded by twice the band: its end values are within it of F, and so is local(t)'s line.
     [[nodiscard]] range<T> range_on(T t1, T t2) const noexcept {
         const auto k = detail_pw::piece(times, t1); // [t1, t2] lies in one piece: its line at t2
-        return detail::line_range((*this)(t1), values[k] + slope(k, t1) * (t2 - times[k]));
+        return widen(detail::line_range((*this)(t1), values[k] + slope(k, t1) * (t2 - times[k])), T(2) * local_rounding(t1));
     }
     [[nodiscard]] T next_break(T t) const noexcept { return detail_pw::next_time(times, t, 0); }
-    [[nodiscard]] T band(T) const noexcept { return T(0); }
+    /// local(t)'s band: what segment_value and the width certificate add for the piece holding t.
+    [[nodiscard]] T band(T t) const noexcept { return local_rounding(t); }
     void validate() const { detail_pw::validate_table(times, values, "forcing::piecewise_linear"); }
     /// [local-line] A bound on |local(t)(s) - F(s)| for s in the piece holding t: local's value
     /// and slope are rounded (docs/method.md "Evenly spaced outputs").

@@ -185,3 +185,84 @@ TEST_CASE("evaluate_evenly under piecewise-linear forcing checks its input", "[e
     CHECK((lo == lo_before).all()); // written whole or not at all
     CHECK((hi == hi_before).all());
 }
+
+namespace {
+
+/// Values of sol (pointwise at `per_segment` interior times of every segment, and evaluate_evenly
+/// at n times) on the wrong side of their segment's exact flow (segment_exact).
+template <class Sol>
+Eigen::Index wrong_side(const problem& p, const Sol& sol, double t0, int per_segment, Eigen::Index n) {
+    Eigen::Index bad = 0;
+    for (const auto b : {sectan::bound::lower, sectan::bound::upper}) {
+        const ld sg = b == sectan::bound::lower ? -1.0L : 1.0L;
+        for (const auto& s : sol.segments(b))
+            for (int k = 1; k <= per_segment; ++k) {
+                const double t = s.t_start + (s.t_end - s.t_start) * k / (per_segment + 1);
+                if (!(t > s.t_start && t < s.t_end)) continue;
+                const double v = b == sectan::bound::lower ? sol.lower(t) : sol.upper(t);
+                bad += sg * (ld(v) - segment_exact(p, s, t)) < 0;
+            }
+    }
+    Eigen::ArrayXd lo, hi;
+    const double dt = (p.t_end - t0) / static_cast<double>(n);
+    sol.evaluate_evenly(t0 + dt / 2, dt, n, lo, hi);
+    const auto& ls = sol.segments(sectan::bound::lower);
+    const auto& us = sol.segments(sectan::bound::upper);
+    std::size_t kl = 0, ku = 0;
+    for (Eigen::Index k = 0; k < n; ++k) {
+        const double t = sectan::numeric::multiply_add(static_cast<double>(k), dt, t0 + dt / 2);
+        for (; kl + 1 < ls.size() && t >= ls[kl + 1].t_start; ++kl) {}
+        for (; ku + 1 < us.size() && t >= us[ku + 1].t_start; ++ku) {}
+        bad += ld(lo(k)) > segment_exact(p, ls[kl], t);
+        bad += ld(hi(k)) < segment_exact(p, us[ku], t);
+    }
+    return bad;
+}
+
+} // namespace
+
+// Table values of 1e6 where F passes through 0: local()'s line is rounded by u of the table
+// values, not of F, so the segments' rounding allowance (built from F's range) does not cover it;
+// the band piecewise_linear::local_rounding does. Without it the long ramp puts 2,137 (1e-3) and
+// 38,343 (1e-6) values on the wrong side of their segments' exact flows.
+TEST_CASE("piecewise-linear forcing with large table values through zero: the bounds hold under the exact interpolant", "[evenly]") {
+    struct shape {
+        const char* name;
+        std::vector<double> times, values;
+        double t0, y0, t_end;
+        std::vector<double> tols;
+    };
+    const double big = 1e6;
+    std::vector<shape> shapes;
+    // F(t) = -t from the table (-1e6, 1e6), (1e6, -1e6): y passes near 0 as F does, at t = 0.
+    shapes.push_back({"long ramp", {-big, big}, {big, -big}, -10.0, std::sqrt(10.0), 10.0, {1e-3, 1e-6}});
+    // Pieces of length 1 between +1e6 and -1e6.
+    shape zig{"zigzag", {}, {}, 0.0, std::sqrt(big), 8.0, {1e-3}};
+    for (int i = 0; i <= 8; ++i) {
+        zig.times.push_back(i);
+        zig.values.push_back(i % 2 ? -big : big);
+    }
+    shapes.push_back(zig);
+    for (const auto& sh : shapes)
+        for (const double tol : sh.tols) {
+            problem p{true, 1.0, 2.0, sh.y0, sh.t_end, {sh.times, sh.values}};
+            sectan::options o;
+            o.width_tol = tol;
+            o.order = sectan::bracket_order::linear;
+            INFO(sh.name << ", width_tol " << tol);
+            const auto sol = sectan::solve(sectan::signed_power_law<double>{p.d, p.l}, p.f, sh.t0, p.y0, p.t_end, o);
+            CHECK(wrong_side(p, sol, sh.t0, 16, 100'000) == 0);
+            CHECK(sol.max_width() <= tol);
+            // And the bracket holds the solution (400 times, the long double integrator).
+            std::vector<reference::real> outs;
+            for (int k = 1; k <= 400; ++k) outs.push_back(sh.t0 + (p.t_end - sh.t0) * k / 400.0L);
+            std::vector<reference::real> breaks(p.f.times.begin(), p.f.times.end());
+            const auto ref = reference::integrate([&](ld tt, ld y) { return p.forcing(tt) - p.resistance(y); }, ld(sh.t0), ld(p.y0), outs, breaks);
+            int misses = 0;
+            for (std::size_t r = 0; r < ref.size(); ++r) {
+                const double t = double(outs[r]);
+                misses += ld(sol.lower(t)) > ref[r].y + ref[r].eps || ld(sol.upper(t)) < ref[r].y - ref[r].eps;
+            }
+            CHECK(misses == 0);
+        }
+}
