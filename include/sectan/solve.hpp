@@ -84,9 +84,22 @@ auto refine(const R& r, const FM& f, T t0, T y0, T t_end, const options& o, Give
             if (auto sol = solve_corrected(r, f, t0, y0, t_end, o)) return std::move(*sol);
     const T tol = T(o.width_tol.value_or(1e-6));
     std::size_t expect = 64;
+    T last_width = T(0);
     for (int k = 0;; ++k) {
-        auto sol = solve_once(r, f, t0, y0, t_end, o, k, expect);
+        // A refinement that runs out of sub-intervals after one that solved: the tolerance is
+        // what cannot be met (e.g. below a forcing band's floor ~2 band / a), not a blow-up.
+        auto sol = [&] {
+            if (k == 0) return solve_once(r, f, t0, y0, t_end, o, k, expect);
+            try {
+                return solve_once(r, f, t0, y0, t_end, o, k, expect);
+            } catch (const blow_up_error&) {
+                throw solver_error(message("width_tol = ", tol, " not reached: refinement ", k, " needs more than max_intervals = ", o.max_intervals,
+                                           " sub-intervals or the representable range (certified width ", last_width, " after refinement ", k - 1,
+                                           "): the forcing's band or a non-contracting resistance keeps the bracket wider"));
+            }
+        }();
         if (sol.max_width() <= tol || give_up(sol)) return sol;
+        last_width = sol.max_width();
         // A refinement quarters the strip target, so cells halve: about twice the segments.
         expect = 2 * std::max(sol.segments(bound::lower).size(), sol.segments(bound::upper).size()) + 16;
         if (k >= o.max_refinements)

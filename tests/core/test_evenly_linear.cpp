@@ -265,4 +265,11 @@ TEST_CASE("piecewise-linear forcing with large table values through zero: the bo
             }
             CHECK(misses == 0);
         }
+    // Below the band's floor (~2 band / a, band 1.1e-8 here) the tolerance is refused.
+    const sectan::forcing::piecewise_linear<double> ramp{{-big, big}, {big, -big}};
+    sectan::options o;
+    o.width_tol = 1e-8;
+    o.order = sectan::bracket_order::linear;
+    CHECK_THROWS_WITH(sectan::solve(sectan::signed_power_law<double>{1.0, 2.0}, ramp, -10.0, std::sqrt(10.0), 10.0, o),
+                      SECTAN_CATCH_CONTAINS("width_tol = 1e-08 not reached: refinement"));
 }
