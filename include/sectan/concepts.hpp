@@ -34,8 +34,8 @@
 // ForcingModel, optional:
 //   T          f.piece_value(t)        F is constant on each piece: its closed form takes one
 //                                      exponential, a stepper one multiply-add   (general form)
-//   G          f.local(t)              the piece holding t as a lighter ForcingModel, exact until
-//                                      next_break(t): piece searches leave the inner loops
+//   G          f.local(t)              the piece holding t as a lighter ForcingModel, exact (within
+//                                      its band) until next_break(t): piece searches leave the inner loops
 //                                                                                (f itself)
 //   void       f.validate()            throws sectan::invalid_argument          (no check)
 //   range<T>   f.second_derivative_range_on(t1, t2)  a rigorous enclosure of F'' on [t1, t2]

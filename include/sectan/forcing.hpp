@@ -348,12 +348,13 @@ struct piecewise_linear {
     [[nodiscard]] T response(T a, T tk, T tau) const { return local(tk).response(a, tk, tau); }
     /// The piece holding t as a lighter model (the engine works on it between two breaks).
     [[nodiscard]] detail::table_line<T> local(T t) const noexcept {
-        return {{(*this)(t), slope(detail_pw::piece(times, t), t), t}, local_rounding(t)};
+        const std::size_t i = detail_pw::piece(times, t); // one search; the value as operator()'s
+        return {{values[i] + slope(i, t) * (t - times[i]), slope(i, t), t}, piece_rounding(i)};
     }
     /// Padded by twice the band: its end values are within it of F, and so is local(t)'s line.
     [[nodiscard]] range<T> range_on(T t1, T t2) const noexcept {
         const auto k = detail_pw::piece(times, t1); // [t1, t2] lies in one piece: its line at t2
-        return widen(detail::line_range((*this)(t1), values[k] + slope(k, t1) * (t2 - times[k])), T(2) * local_rounding(t1));
+        return widen(detail::line_range((*this)(t1), values[k] + slope(k, t1) * (t2 - times[k])), T(2) * piece_rounding(k));
     }
     [[nodiscard]] T next_break(T t) const noexcept { return detail_pw::next_time(times, t, 0); }
     /// local(t)'s band: what segment_value and the width certificate add for the piece holding t.
@@ -361,14 +362,14 @@ struct piecewise_linear {
     void validate() const { detail_pw::validate_table(times, values, "forcing::piecewise_linear"); }
     /// [local-line] A bound on |local(t)(s) - F(s)| for s in the piece holding t: local's value
     /// and slope are rounded (docs/method.md "Evenly spaced outputs").
-    [[nodiscard]] T local_rounding(T t) const noexcept {
+    [[nodiscard]] T local_rounding(T t) const noexcept { return piece_rounding(detail_pw::piece(times, t)); }
+
+private:
+    [[nodiscard]] T piece_rounding(std::size_t i) const noexcept {
         using std::abs;
-        const std::size_t i = detail_pw::piece(times, t);
         const T next = i + 1 < values.size() ? values[i + 1] : values[i];
         return numeric::rounding::local_line<T> * (T(2) * abs(values[i]) + abs(next));
     }
-
-private:
     [[nodiscard]] T slope(std::size_t i, T t) const noexcept {
         if (t < times.front() || i + 1 >= times.size()) return T(0);
         return (values[i + 1] - values[i]) / (times[i + 1] - times[i]);

@@ -26,7 +26,10 @@ enum class bracket_order {
 /// How to partition y. Set width_tol (adaptive) or edges (explicit), not both; neither means
 /// width_tol = 1e-6.
 struct options {
-    /// Adaptive mode: upper(t) - lower(t) <= width_tol for every t in [t0, t_end].
+    /// Adaptive mode: upper(t) - lower(t) <= width_tol for every t in [t0, t_end]. A cell's strip
+    /// cannot drop below the rounding margins of its lines (float: 4.6e-5 at y = 1, so float
+    /// needs width_tol > 5.1e-5 there); a width_tol whose cells would need less is refused with
+    /// invalid_argument naming it and that bound (docs/method.md "Switching, adaptivity, guarantees").
     std::optional<double> width_tol;
     /// Explicit mode: the edges of the sub-intervals (strictly increasing, at least two), extended
     /// beyond the outermost ones by intervals of the adjacent width.

@@ -118,6 +118,37 @@ TEST_CASE("errors: width_tol <= 0", "[core]") {
     REQUIRE_THROWS_WITH(sectan::solve(y2, one, 0.0, 1.0, 1.0, both), CONTAINS("width_tol") && CONTAINS("edges"));
 }
 
+TEST_CASE("errors: a width_tol below what float resolves is refused, naming it; double solves", "[core]") {
+    // The default width_tol 1e-6 is under float's finest strip at y ~ 1 (~4.6e-5: the rounding
+    // margins of a cell's lines); shrinking the cell to nothing used to end in a curvature_error
+    // on [1, 1]. 1e-4 solves its first pass but its refinement needs strips of 2.25e-5.
+    const sectan::power_law<float> y2f{1.0f, 2.0f};
+    const sf::piecewise_constant<float> ff{{0.0f, 5.0f}, {1.0f, 2.0f}};
+    for (const float y0 : {1.0f, 0.9f}) {
+        INFO("y0 = " << y0);
+        REQUIRE_THROWS_AS(sectan::solve(y2f, ff, 0.0f, y0, 10.0f), sectan::invalid_argument);
+        REQUIRE_THROWS_WITH(sectan::solve(y2f, ff, 0.0f, y0, 10.0f),
+                            CONTAINS("options.width_tol = 9.9999999999999995e-07 is too small for float at y = ") && CONTAINS("width_tol must exceed"));
+        REQUIRE_THROWS_WITH(sectan::solve(y2f, ff, 0.0f, y0, 10.0f, tol(1e-4)), CONTAINS("options.width_tol = 0.0001 is too small for float"));
+    }
+    REQUIRE_THROWS_WITH(sectan::solve(y2f, ff, 0.0f, 1.0f, 10.0f), CONTAINS("at y = 1: no sub-interval there has a strip below 4.5"));
+    // The double counterpart meets the default; float at 1e-3 brackets the same solution.
+    const sf::piecewise_constant<double> fd{{0.0, 5.0}, {1.0, 2.0}};
+    for (const double y0 : {1.0, 0.9}) {
+        const auto d = sectan::solve(y2, fd, 0.0, y0, 10.0);
+        CHECK(d.max_width() <= 1e-6);
+        const auto f = sectan::solve(y2f, ff, 0.0f, float(y0), 10.0f, tol(1e-3));
+        CHECK(f.max_width() <= 1e-3f);
+        for (int k = 0; k <= 100; ++k) {
+            const float t = 0.1f * float(k);
+            INFO("y0 = " << y0 << ", t = " << t);
+            CHECK(double(f.lower(t)) <= d.upper(double(t)));
+            CHECK(double(f.upper(t)) >= d.lower(double(t)));
+            CHECK(d.lower(double(t)) <= d.upper(double(t)));
+        }
+    }
+}
+
 TEST_CASE("errors: edges not strictly increasing", "[core]") {
     REQUIRE_THROWS_AS(sectan::solve(y2, one, 0.0, 1.0, 1.0, edges({1.0, 2.0, 2.0})), sectan::invalid_argument);
     REQUIRE_THROWS_WITH(sectan::solve(y2, one, 0.0, 1.0, 1.0, edges({1.0, 2.0, 2.0})), CONTAINS("edges[2] = 2") && CONTAINS("edges[1] = 2"));

@@ -124,6 +124,8 @@ public:
     std::size_t max_cells = 1'000'000;
     /// Extra floor for the padding scale (solve sets 100 x width_tol, kept through refinements).
     T pad_scale = T(0);
+    /// options.width_tol, for the message when T cannot resolve a cell (set by the engine).
+    double width_tol = 0.0;
     /// Riccati bracket order: cells add quadratics where they are tighter (make_cell); the
     /// strip then shrinks like h^3, so cells grow by cube roots. Set before start().
     bool riccati = false;
@@ -219,7 +221,14 @@ private:
         auto strip = [&](T lo, T hi) { return make_cell(r_, lo, hi, domain_min_, scale_, riccati).strip(horizon_); };
         auto lo_of = [&](T w) { return std::max(y - w / T(2), split_below(y)); };
         auto hi_of = [&](T w) { return std::min(y + w / T(2), split_above(y)); };
-        for (int i = 0; i < 400 && strip(lo_of(h), hi_of(h)) > target_; ++i) h /= T(2);
+        T narrowest = infinity<T>;
+        for (int i = 0; i < 400; ++i) {
+            if (!(lo_of(h) < hi_of(h))) throw_unresolved(y, narrowest);
+            const T s = strip(lo_of(h), hi_of(h));
+            if (!(s > target_)) break;
+            narrowest = std::min(narrowest, s);
+            h /= T(2);
+        }
         for (int i = 0; i < 200 && strip(lo_of(T(2) * h), hi_of(T(2) * h)) <= target_ && hi_of(T(2) * h) - lo_of(T(2) * h) > hi_of(h) - lo_of(h); ++i)
             h *= T(2);
         return h;
@@ -250,11 +259,14 @@ private:
             if (is_finite(h0) && h0 > T(0)) h = h0;
         }
         T s = strip(h);
+        T narrowest = s;
         int i = 0;
         for (; i < 400 && !(s <= target_); ++i) {
             const T f = s > T(0) && is_finite(s) ? T(0.95) * root(target_ / s) : T(0.5);
             h *= std::max(T(0.25), std::min(f, T(0.9)));
+            if (!(far(h) != from)) throw_unresolved(from, narrowest);
             s = strip(h);
+            narrowest = std::min(narrowest, s);
         }
         if (i == 400) throw curvature_error(message("no sub-interval next to y = ", from, " reaches the strip width ", target_));
         // Riccati cells where R''' is 0 or tiny are exact up to rounding, which grows with the
@@ -277,6 +289,19 @@ private:
             s = s2;
         }
         return far(h);
+    }
+
+    /// A cell shrunk to nothing at y without its strip reaching the target: the rounding margins
+    /// of its lines ([line], [cell-pad]: u of R and of y) keep every strip there above `narrowest`.
+    [[noreturn]] void throw_unresolved(T y, T narrowest) const {
+        const char* name = std::is_same_v<T, float>         ? "float"
+                           : std::is_same_v<T, double>      ? "double"
+                           : std::is_same_v<T, long double> ? "long double"
+                                                            : "this scalar type";
+        throw invalid_argument(message("options.width_tol = ", width_tol, " is too small for ", name, " at y = ", y,
+                                       ": no sub-interval there has a strip below ", narrowest, " (the rounding margins of its lines) and the cells need ",
+                                       target_, " (0.9 width_tol / 4^k at refinement k); width_tol must exceed ", narrowest / T(0.9),
+                                       " there, or use a wider scalar type"));
     }
 
     R r_;
