@@ -43,6 +43,7 @@ public:
         part_->max_cells = o.max_intervals;
         part_->pad_scale = T(100) * tol_; // the padding floor follows width_tol (adaptive mode only)
         part_->width_tol = o.width_tol.value_or(1e-6);
+        part_->refinement = refinement;
         part_->riccati = riccati;
         if (o.anchor) anchor_ = T(*o.anchor);
     }

@@ -124,8 +124,9 @@ public:
     std::size_t max_cells = 1'000'000;
     /// Extra floor for the padding scale (solve sets 100 x width_tol, kept through refinements).
     T pad_scale = T(0);
-    /// options.width_tol, for the message when T cannot resolve a cell (set by the engine).
+    /// options.width_tol and the refinement, for the message when T cannot resolve a cell (set by the engine).
     double width_tol = 0.0;
+    int refinement = 0;
     /// Riccati bracket order: cells add quadratics where they are tighter (make_cell); the
     /// strip then shrinks like h^3, so cells grow by cube roots. Set before start().
     bool riccati = false;
@@ -298,10 +299,10 @@ private:
                            : std::is_same_v<T, double>      ? "double"
                            : std::is_same_v<T, long double> ? "long double"
                                                             : "this scalar type";
-        throw invalid_argument(message("options.width_tol = ", width_tol, " is too small for ", name, " at y = ", y,
-                                       ": no sub-interval there has a strip below ", narrowest, " (the rounding margins of its lines) and the cells need ",
-                                       target_, " (0.9 width_tol / 4^k at refinement k); width_tol must exceed ", narrowest / T(0.9),
-                                       " there, or use a wider scalar type"));
+        throw invalid_argument(message("options.width_tol = ", width_tol, " is too small for ", name, " at y = ", y, ": its cells need strips of ",
+                                       target_, " (0.9 width_tol / 4^k, refinement k = ", refinement, ") but none there is narrower than ", narrowest,
+                                       " (the rounding margins of its lines): width_tol must exceed ", narrowest / T(0.9),
+                                       " there (more if it needs refinements), or use a wider scalar type"));
     }
 
     R r_;

@@ -9,7 +9,8 @@
 // Then L + delta (lower) or L - delta (upper) is a valid line on the extended interval, and its
 // exact flow from the same start is z = y~ -+ delta * i0(t - t_s) (z' = F - L(z) -+ delta), which
 // grows with t: adding delta * i0(t_e - t_s) to the segment's rounding allowance makes every value
-// of the segment a value of a valid bound. Nothing is stored in the partition, so it stays the
+// of the segment a value of a valid bound (z leaving the extended interval on its own side gets
+// that side extended too, once). Nothing is stored in the partition, so it stays the
 // same whatever order its cells are built in (docs/method.md, "Crossings finer than a rounding unit").
 #pragma once
 
@@ -64,11 +65,28 @@ template <class T, class R>
         raise(delta, excess(r, c, side, p, lo_ext));
         lo_ext = p;
     }
-    const T allowance = delta * decay_and_integral(c.slope, dt).i0 * (T(1) + rounding::widened<T>);
+    const T i0 = decay_and_integral(c.slope, dt).i0;
+    T allowance = delta * i0 * (T(1) + rounding::widened<T>);
     if (!is_finite(allowance)) return nan;
-    // z moves down (lower bound) or up (upper bound) from y~ by at most the allowance.
+    // z moves down (lower bound) or up (upper bound) from y~ by at most the allowance. Where that
+    // leaves the extended interval (a segment that crossed the whole cell), the line is checked
+    // on a further extension of that side, room for four times the allowance, once.
     const bool inside = side == bound::lower ? reach.lo - allowance >= lo_ext : reach.hi + allowance <= hi_ext;
-    return inside ? allowance : nan;
+    if (inside) return allowance;
+    const T room = T(4) * allowance;
+    if (side == bound::lower) {
+        if (c.pad_lo == T(0)) return nan; // the end of the resistance's domain
+        const T p = reach.lo - room;
+        raise(delta, excess(r, c, side, p, lo_ext));
+        lo_ext = p;
+    } else {
+        const T q = reach.hi + room;
+        raise(delta, excess(r, c, side, hi_ext, q));
+        hi_ext = q;
+    }
+    allowance = delta * i0 * (T(1) + rounding::widened<T>);
+    if (!is_finite(allowance)) return nan;
+    return (side == bound::lower ? reach.lo - allowance >= lo_ext : reach.hi + allowance <= hi_ext) ? allowance : nan;
 }
 
 } // namespace sectan::detail
