@@ -129,9 +129,9 @@ TEST_CASE("errors: a width_tol below what float resolves is refused, naming it; 
         REQUIRE_THROWS_AS(sectan::solve(y2f, ff, 0.0f, y0, 10.0f), sectan::invalid_argument);
         REQUIRE_THROWS_WITH(sectan::solve(y2f, ff, 0.0f, y0, 10.0f),
                             CONTAINS("options.width_tol = 9.9999999999999995e-07 is too small for float at y = ") && CONTAINS("width_tol must exceed"));
-        REQUIRE_THROWS_WITH(sectan::solve(y2f, ff, 0.0f, y0, 10.0f, tol(1e-4)),
-                            CONTAINS("options.width_tol = 0.0001 is too small for float") && CONTAINS("refinement k = 1)"));
     }
+    REQUIRE_THROWS_WITH(sectan::solve(y2f, ff, 0.0f, 1.0f, 10.0f, tol(1e-4)), // ~3 s: float's first pass at 1e-4 is slow
+                        CONTAINS("options.width_tol = 0.0001 is too small for float") && CONTAINS("refinement k = 1)"));
     REQUIRE_THROWS_WITH(sectan::solve(y2f, ff, 0.0f, 1.0f, 10.0f), CONTAINS("at y = 1: its cells need strips of 8.99") &&
                                                                        CONTAINS("refinement k = 0) but none there is narrower than 4.5"));
     // The double counterpart meets the default; float at 1e-3 brackets the same solution.
