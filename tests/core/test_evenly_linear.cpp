@@ -6,7 +6,8 @@
 //     fails without the allowance),
 //   - an independent long double integrator (the bracket holds the solution),
 //   - lower(t)/upper(t) (within the run's allowance),
-// and its errors (bad input leaves the outputs unchanged).
+// and its errors (bad input leaves the outputs unchanged); and tables of +-1e6 through 0 (pointwise
+// and evenly spaced values against their segments' exact flows, the bracket against the integrator).
 #include "reference.hpp"
 #include "sectan_catch.hpp"
 
@@ -255,7 +256,7 @@ TEST_CASE("piecewise-linear forcing with large table values through zero: the bo
             CHECK(sol.max_width() <= tol);
             // And the bracket holds the solution (400 times, the long double integrator).
             std::vector<reference::real> outs;
-            for (int k = 1; k <= 400; ++k) outs.push_back(sh.t0 + (p.t_end - sh.t0) * k / 400.0L);
+            for (int k = 1; k <= 400; ++k) outs.push_back(sh.t0 + (p.t_end - sh.t0) * k / 400.0); // doubles: the times sol takes
             std::vector<reference::real> breaks(p.f.times.begin(), p.f.times.end());
             const auto ref = reference::integrate([&](ld tt, ld y) { return p.forcing(tt) - p.resistance(y); }, ld(sh.t0), ld(p.y0), outs, breaks);
             int misses = 0;
