@@ -149,6 +149,7 @@ template <class T>
 /// [local-line] forcing::piecewise_linear's local line f0 + f1 (t - t_k) against the exact
 /// interpolant on its piece: f1 = (v_(i+1) - v_i) / (t_(i+1) - t_i) carries 3 roundings, f0 =
 /// v_i + f1 (t_k - t_i) 3 more, so they differ by <= 11 u (|v_i| + |v_(i+1) - v_i|) on the piece.
+/// u of the table values, not of F: each piece carries it as its band (piecewise_linear::band).
 template <class T>
 inline const T local_line = T(16) * unit_roundoff<T>;
 
