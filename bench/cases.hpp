@@ -71,7 +71,8 @@ void run_sectan(benchmark::State& st, const P& p, const sectan::options& o, doub
 
 /// run_sectan with the bracket at the outputs from solution::evaluate_evenly (the output
 /// recurrence); p.times must be uniform_outputs (dt = (t_end - t0) / n from t0 + dt). Checked
-/// against the reference at the same times (each within 2 end_slack() of times[k]).
+/// against the reference at the same times (each within 2 end_slack() of times[k]). Reports the
+/// certified half-width, or the outputs' own where wider.
 template <class P>
 void run_sectan_evenly(benchmark::State& st, const P& p, const sectan::options& o, double width_tol_label) {
     try {
@@ -79,14 +80,18 @@ void run_sectan_evenly(benchmark::State& st, const P& p, const sectan::options& 
         const double dt = (p.t_end - p.t0) / double(n), t_first = p.t0 + dt;
         Eigen::ArrayXd lo, hi;
         std::size_t segments = 0;
+        double certified = 0;
         for (auto _ : st) {
             const auto sol = sectan::solve(p.resistance, p.forcing, p.t0, p.y0, p.t_end, o);
             sol.evaluate_evenly(t_first, dt, n, lo, hi);
             benchmark::DoNotOptimize(lo.data());
             benchmark::DoNotOptimize(hi.data());
-            segments = std::max(sol.segments(sectan::bound::lower).size(), sol.segments(sectan::bound::upper).size());
+            segments = sol.segments(sectan::bound::lower).size() + sol.segments(sectan::bound::upper).size(); // as assess_bracket
+            certified = double(sol.max_width()) / 2;
         }
-        double worst = 0;
+        // The certified half-width, as run_sectan reports it, or the outputs' own where the
+        // recurrence's allowances made them wider.
+        double worst = certified;
         for (Eigen::Index k = 0; k < n; ++k) {
             const double y = p.reference[static_cast<std::size_t>(k)];
             if (!(lo(k) <= y && y <= hi(k))) fail(st, "evaluate_evenly misses the reference at t = " + num(p.times[static_cast<std::size_t>(k)]));
@@ -163,24 +168,31 @@ struct bracket_order {
             {"corrected", [](sectan::options& o) { o.order = sectan::bracket_order::corrected; }}};
 }
 
+/// Registers `run(state, p, options, width_tol)` for every bracket order over width_tols(), as
+/// `group/<base>[_<order>]/width_tol:...`.
+template <class P, class Run>
+void add_order_sweep(const config& c, const std::string& group, const std::string& base, const P& p, Run run) {
+    const auto orders = bracket_orders();
+    for (std::size_t k = 0; k < orders.size(); ++k) {
+        const std::string variant = k == 0 ? base : base + "_" + orders[k].name;
+        for (const double tol : width_tols()) {
+            sectan::options o;
+            o.width_tol = tol;
+            orders[k].select(o);
+            finish(benchmark::RegisterBenchmark((group + "/" + variant + "/width_tol:" + sci(tol)).c_str(),
+                                                [p, o, tol, run](benchmark::State& st) { run(st, p, o, tol); }),
+                   c);
+        }
+    }
+}
+
 /// Registers the full cost-vs-accuracy sweep of one workload: sectan over width_tols() for every
 /// bracket order, CVODE BDF and Adams over rtols(). `P` is copied into each benchmark (problems
 /// are small).
 template <class P>
 void add_accuracy_sweep(const config& c, const std::string& group, const std::string& sectan_variant, const P& p,
                         bool with_cvode, double atol_scale) {
-    const auto orders = bracket_orders();
-    for (std::size_t k = 0; k < orders.size(); ++k) {
-        const std::string variant = k == 0 ? sectan_variant : sectan_variant + "_" + orders[k].name;
-        for (const double tol : width_tols()) {
-            sectan::options o;
-            o.width_tol = tol;
-            orders[k].select(o);
-            finish(benchmark::RegisterBenchmark((group + "/" + variant + "/width_tol:" + sci(tol)).c_str(),
-                                                [p, o, tol](benchmark::State& st) { run_sectan(st, p, o, tol); }),
-                   c);
-        }
-    }
+    add_order_sweep(c, group, sectan_variant, p, [](benchmark::State& st, const P& q, const sectan::options& o, double tol) { run_sectan(st, q, o, tol); });
     if (!with_cvode) return;
     for (const auto method : {sectan::cvode::lmm::bdf, sectan::cvode::lmm::adams}) {
         const std::string name = method == sectan::cvode::lmm::bdf ? "cvode_bdf" : "cvode_adams";
@@ -197,18 +209,7 @@ void add_accuracy_sweep(const config& c, const std::string& group, const std::st
 /// upper(ts): `sectan_evenly` (the default order) and `sectan_evenly_<order>`, over width_tols().
 template <class P>
 void add_evenly_sweep(const config& c, const std::string& group, const P& p) {
-    const auto orders = bracket_orders();
-    for (std::size_t k = 0; k < orders.size(); ++k) {
-        const std::string variant = k == 0 ? std::string("sectan_evenly") : std::string("sectan_evenly_") + orders[k].name;
-        for (const double tol : width_tols()) {
-            sectan::options o;
-            o.width_tol = tol;
-            orders[k].select(o);
-            finish(benchmark::RegisterBenchmark((group + "/" + variant + "/width_tol:" + sci(tol)).c_str(),
-                                                [p, o, tol](benchmark::State& st) { run_sectan_evenly(st, p, o, tol); }),
-                   c);
-        }
-    }
+    add_order_sweep(c, group, "sectan_evenly", p, [](benchmark::State& st, const P& q, const sectan::options& o, double tol) { run_sectan_evenly(st, q, o, tol); });
 }
 
 } // namespace sectan_bench
