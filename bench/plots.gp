@@ -26,6 +26,8 @@ do for [fmtn = 1:2] {
         cmd = "plot "
         if (have(g . "_sectan")) { cmd = cmd . "'" . data(g . "_sectan") . "' u 1:2 w lp lw 2 pt 7 lc rgb '#1f77b4' t 'sectan (certified half-width)', '" . data(g . "_sectan") . "' u 3:2 w lp dt 2 pt 6 lc rgb '#1f77b4' t 'sectan (achieved error of mid)', " }
         if (have(g . "_sectan_lambda")) { cmd = cmd . "'" . data(g . "_sectan_lambda") . "' u 1:2 w lp lw 2 pt 5 lc rgb '#2ca02c' t 'sectan, forcing as lambda (certified)', " }
+        if (have(g . "_sectan_lambda_corrected")) { cmd = cmd . "'" . data(g . "_sectan_lambda_corrected") . "' u 1:2 w lp lw 2 pt 13 lc rgb '#17becf' t 'sectan, lambda, corrected', " }
+        if (have(g . "_sectan_evenly_riccati")) { cmd = cmd . "'" . data(g . "_sectan_evenly_riccati") . "' u 1:2 w lp lw 2 pt 13 lc rgb '#9467bd' t 'sectan, Riccati, evenly', " }
         if (have(g . "_cvode_bdf")) { cmd = cmd . "'" . data(g . "_cvode_bdf") . "' u 1:2 w lp lw 2 pt 9 lc rgb '#d62728' t 'CVODE BDF (actual error)', " }
         if (have(g . "_cvode_adams")) { cmd = cmd . "'" . data(g . "_cvode_adams") . "' u 1:2 w lp lw 2 pt 11 lc rgb '#ff7f0e' t 'CVODE Adams (actual error)', " }
         if (strlen(cmd) > 5) { eval(cmd[1:strlen(cmd) - 2]) }
