@@ -420,17 +420,17 @@ private:
                 out(m) = y + pad;
             }
             if (!chunk_interleave) continue;
-            // Value m = c + r + 4 n comes from chain r; unrolled so that the four divisions
-            // overlap (a value out of range ends the run at the first of its four).
-            T z0 = z[0], z1 = z[1], z2 = z[2], z3 = z[3];
+            // Value m = c + r + 4 n comes from chain r; the four divisions are independent, so
+            // they overlap (a value out of range ends the run at the first of its four).
             for (; m + chains <= c_end; m += chains) {
-                const T n0 = detail::moebius_end(z0, step4, sg), n1 = detail::moebius_end(z1, step4, sg);
-                const T n2 = detail::moebius_end(z2, step4, sg), n3 = detail::moebius_end(z3, step4, sg);
-                if (!(in_range(n0) & in_range(n1) & in_range(n2) & in_range(n3))) return m;
-                out(m) = n0 + pad, out(m + 1) = n1 + pad, out(m + 2) = n2 + pad, out(m + 3) = n3 + pad;
-                z0 = n0, z1 = n1, z2 = n2, z3 = n3;
+                bool ok = true;
+                for (int r = 0; r < chains; ++r) {
+                    z[r] = detail::moebius_end(z[r], step4, sg);
+                    ok = ok & in_range(z[r]);
+                }
+                if (!ok) return m;
+                for (int r = 0; r < chains; ++r) out(m + r) = z[r] + pad;
             }
-            z[0] = z0, z[1] = z1, z[2] = z2;
             for (int r = 0; m < c_end; ++m, ++r) {
                 const T y = detail::moebius_end(z[r], step4, sg);
                 if (!in_range(y)) return m;
