@@ -115,8 +115,9 @@ std::pair<std::vector<double>, std::vector<double>> reference_at(const problem& 
 /// The outputs evaluate_evenly is checked at: 201 evenly spaced times on [t0, t_end], computed
 /// as it computes them (the last one, if rounding puts it past t_end, is taken as t_end there too).
 inline constexpr Eigen::Index evenly_outputs = 201;
+inline double evenly_spacing(const problem& p) { return (p.t_end - p.t0) / double(evenly_outputs - 1); }
 inline std::vector<double> evenly_grid(const problem& p) {
-    const double dt = (p.t_end - p.t0) / double(evenly_outputs - 1);
+    const double dt = evenly_spacing(p);
     std::vector<double> ts(evenly_outputs);
     for (Eigen::Index k = 0; k < evenly_outputs; ++k)
         ts[static_cast<std::size_t>(k)] = std::min(k == 0 ? p.t0 : sectan::numeric::multiply_add(double(k), dt, p.t0), p.t_end);
@@ -178,7 +179,7 @@ verdict check_with(const problem& p, const R& r, const F& f, sectan::cvode::solv
         }
         if (evenly) {
             Eigen::ArrayXd lo, hi;
-            sol.evaluate_evenly(p.t0, (p.t_end - p.t0) / double(evenly_outputs - 1), evenly_outputs, lo, hi);
+            sol.evaluate_evenly(p.t0, evenly_spacing(p), evenly_outputs, lo, hi);
             for (Eigen::Index k = 0; k < evenly_outputs; ++k) {
                 const auto i = static_cast<std::size_t>(k);
                 ++v.evenly_checks;
