@@ -38,10 +38,16 @@
 //                                      its band) until next_break(t): piece searches leave the inner loops
 //                                                                                (f itself)
 //   void       f.validate()            throws sectan::invalid_argument          (no check)
+//   range<T>   f.derivative_range_on(t1, t2)  a rigorous enclosure of F' on [t1, t2] (within
+//                                      one piece): the crossing search accepts Newton's root
+//                                      when y' has a certified sign, without bisecting slabs
+//                                      (engine/crossing.hpp)                  (slabs only)
 //   range<T>   f.second_derivative_range_on(t1, t2)  a rigorous enclosure of F'' on [t1, t2]
 //                                      (within one piece): enables the corrected bracket order
-//                                      for a user model (engine/forcing_curvature.hpp)
+//                                      for a user model (engine/forcing_derivative.hpp)
 //                                                                       (linear order only)
+//   The library's own models have both (a resampled callable's cubic pieces too); sums and
+//   scalings of models have them when their parts do.
 // Forcing: a ForcingModel, or any callable T(T) (solve resamples it, forcing::sampled).
 //
 // A minimal resistance (examples/custom_resistance.cpp; tests/static/concepts.cpp checks it):
@@ -123,6 +129,17 @@ concept PiecewiseConstantForcing = requires(const F& f, T t) {
 template <class F>
 concept LocalizableForcing = requires(const F& f, typename F::scalar_type t) {
     { f.local(t) } -> ForcingModel;
+};
+
+/// Encloses F' on a slab inside one piece (optional; see the table above).
+template <class F>
+concept HasDerivativeRange = requires(const F& f, typename F::scalar_type t) {
+    { f.derivative_range_on(t, t) } -> std::same_as<range<typename F::scalar_type>>;
+};
+/// Encloses F'' on a slab inside one piece (optional; see the table above).
+template <class F>
+concept HasSecondDerivativeRange = requires(const F& f, typename F::scalar_type t) {
+    { f.second_derivative_range_on(t, t) } -> std::same_as<range<typename F::scalar_type>>;
 };
 
 // ---- the fallbacks of the optional members

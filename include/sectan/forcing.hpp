@@ -325,7 +325,8 @@ template <class T>
 struct table_line : forcing::linear<T> {
     T rounding; ///< local_rounding of the piece
     [[nodiscard]] T band(T) const noexcept { return rounding; }
-    /// F'' = 0 on the piece (the corrected order's enclosure, as for forcing::linear).
+    /// F' and F'' on the piece, as for forcing::linear (engine/forcing_derivative.hpp).
+    [[nodiscard]] range<T> derivative_range_on(T, T) const noexcept { return {this->slope, this->slope}; }
     [[nodiscard]] range<T> second_derivative_range_on(T, T) const noexcept { return {T(0), T(0)}; }
 };
 } // namespace detail

@@ -99,6 +99,30 @@ static_assert(!sectan::Forcing<decltype(string_lambda)>);
 static_assert(!sectan::Forcing<int>);
 static_assert(!sectan::Forcing<std::string>);
 
+// The optional enclosures of F' and F'': a range<T> of the model's scalar, nothing else.
+struct ramp_with_slopes {
+    using scalar_type = double;
+    double operator()(double t) const { return t; }
+    double response(double, double, double) const { return 0.0; }
+    sectan::range<double> range_on(double t1, double t2) const { return {t1, t2}; }
+    double next_break(double) const { return 1e300; }
+    double band(double) const { return 0.0; }
+    sectan::range<double> derivative_range_on(double, double) const { return {1.0, 1.0}; }
+    sectan::range<double> second_derivative_range_on(double, double) const { return {0.0, 0.0}; }
+};
+struct slope_as_number : ramp_with_slopes {
+    double derivative_range_on(double, double) const { return 1.0; }
+};
+struct slope_of_other_scalar : ramp_with_slopes {
+    sectan::range<float> derivative_range_on(double, double) const { return {1.0f, 1.0f}; }
+};
+static_assert(sectan::ForcingModel<ramp_with_slopes>);
+static_assert(sectan::HasDerivativeRange<ramp_with_slopes>);
+static_assert(sectan::HasSecondDerivativeRange<ramp_with_slopes>);
+static_assert(!sectan::HasDerivativeRange<slope_as_number>, "an enclosure is a range, not a number");
+static_assert(!sectan::HasDerivativeRange<slope_of_other_scalar>);
+static_assert(!sectan::HasDerivativeRange<sf::polynomial<double>>, "the library's models are dispatched, not members");
+
 // Sums with + and scalings with * keep the closed forms (they are ForcingModels again).
 using sum_t = decltype(sf::constant{1.0} + sf::sinusoid{2.0, 3.0});
 static_assert(std::is_same_v<sum_t, sf::sum<sf::constant<double>, sf::sinusoid<double>>>);

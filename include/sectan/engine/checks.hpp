@@ -69,11 +69,12 @@ inline void validate_options(const options& o) {
     if (!(o.forcing_tol >= 0.0)) throw invalid_argument(message("options.forcing_tol = ", o.forcing_tol, " must be >= 0"));
 }
 
-/// A forcing's enclosure must be a number (a NaN would make every comparison false).
+/// A forcing's enclosure must be a number (a NaN would make every comparison false); `member`
+/// names the ForcingModel member that gave it.
 template <class T>
-void check_enclosure(const range<T>& g, T t1, T t2) {
+void check_enclosure(const range<T>& g, T t1, T t2, const char* member = "range_on") {
     if (!(g.lo == g.lo) || !(g.hi == g.hi))
-        throw forcing_error(message("the forcing's enclosure is not a number at t = ", t1, " (range_on(", t1, ", ", t2, ") returned NaN)"));
+        throw forcing_error(message("the forcing's enclosure is not a number at t = ", t1, " (", member, "(", t1, ", ", t2, ") returned NaN)"));
 }
 template <class T>
 void check_forcing_value(T f, T t) {

@@ -13,6 +13,13 @@
 // neighbouring cells are valid). Rounding is absorbed by the padding and by outward rounding of
 // every value that starts a new segment.
 //
+// When the forcing's local model has an enclosure of F' (engine/forcing_derivative.hpp), y' is
+// enclosed more tightly: z = y' solves z' = F'(t) - a z (the ODE differentiated), so on a slab z
+// lies between the flows from z(t1) under F's extreme slopes, as y does under F's extremes. This
+// is intersected with the enclosure above, and it accepts Newton's root outright: y' of one sign
+// on [t_s, root] means y moved monotonically from y_s to within eta/8 of the level, so it met
+// neither level before (no slab, no value past the root).
+//
 // When the bound moves more than eta/4 within one rounding unit of t (tiny paddings near y = 0,
 // large |t|), no representable time puts it within eta/4 of the level. The search then ends the
 // segment at the first representable time past the level and reports the enclosure of the last
@@ -23,6 +30,7 @@
 #include <sectan/engine/bisection.hpp>
 #include <sectan/engine/checks.hpp>
 #include <sectan/engine/closed_form.hpp>
+#include <sectan/engine/forcing_derivative.hpp>
 #include <sectan/lines.hpp>
 #include <sectan/numeric/kernels.hpp>
 #include <sectan/numeric/roots.hpp>
@@ -82,6 +90,12 @@ public:
         // prediction] first: that slab is usually short and monotone, so the search rarely
         // bisects. The rest of the window follows, so the FIRST crossing is still the one found.
         const prediction pred = predict();
+        if constexpr (slope_known) {
+            if (pred.dir != 0) {
+                const range<T> slope = slope_on(w_.t_s, w_.y_s, T(0), pred.t_root, decay_and_integral(w_.a, pred.t_root - w_.t_s));
+                if (pred.dir > 0 ? slope.lo > T(0) : slope.hi < T(0)) return {true, pred.t_root, pred.y_root, pred.dir};
+            }
+        }
         const T t_pred = pred.t_past;
         if (t_pred < w_.t_w) stack.push({t_pred, value(t_pred), w_.t_w});
         stack.push({w_.t_s, w_.y_s, t_pred});
@@ -89,9 +103,14 @@ public:
             const slab s = stack.pop();
             const T y2 = value(s.t2);
             const T dt = s.t2 - s.t1;
-            const auto [g, enc] = enclose(s, y2);
+            const auto [g, enc, d, pad] = enclose(s, y2);
             if (enc.hi < w_.up && enc.lo > w_.dn) continue;
-            const range<T> slope = g + (-w_.a) * enc;
+            range<T> slope = g + (-w_.a) * enc;
+            if constexpr (slope_known) {
+                slope = intersect(slope, slope_on(s.t1, s.y1, pad, s.t2, d));
+                if (!(slope.lo <= slope.hi))
+                    throw forcing_error(message("the forcing's derivative_range_on(", s.t1, ", ", s.t2, ") contradicts its range_on there: y' = F + shift - a y has no value in both enclosures"));
+            }
             // Monotone slab that ends past a level: its only crossing is the one Newton already
             // converged to when the slab is the predicted one, else a bracketed root.
             const bool predicted = s.t1 == w_.t_s && s.t2 == t_pred && pred.t_root > s.t1 && pred.t_root < s.t2;
@@ -123,19 +142,36 @@ private:
         T t1, y1, t2;
     };
     struct slab_bounds {
-        range<T> g;   // the right-hand side's forcing part F + shift on the slab
-        range<T> enc; // every value the exact flow takes on the slab
+        range<T> g;       // the right-hand side's forcing part F + shift on the slab
+        range<T> enc;     // every value the exact flow takes on the slab
+        decay_pair<T> d;  // decay and its integral over the slab
+        T pad;            // the rounding allowed for y(t1)
     };
+    static constexpr bool slope_known = forcing_derivative_known<1, std::remove_cvref_t<F>>();
     /// The slab's enclosure (file comment): the hull of y(t1), y(t2) and the ends of the flows
     /// under the forcing's extremes, padded for rounding.
     [[nodiscard]] slab_bounds enclose(const slab& s, T y2) const {
         using std::abs;
-        const auto [e, i0] = decay_and_integral(w_.a, s.t2 - s.t1);
+        const decay_pair<T> d = decay_and_integral(w_.a, s.t2 - s.t1);
         const range<T> g = f_.range_on(s.t1, s.t2) + w_.shift;
         check_enclosure(g, s.t1, s.t2);
-        const T lo_end = s.y1 * e + g.lo * i0, hi_end = s.y1 * e + g.hi * i0;
-        const T pad = rounding::slab<T> * (abs(s.y1) + std::max(abs(g.lo), abs(g.hi)) * i0);
-        return {g, widen(range<T>{std::min({s.y1, lo_end, y2}), std::max({s.y1, hi_end, y2})}, pad)};
+        const T lo_end = s.y1 * d.e + g.lo * d.i0, hi_end = s.y1 * d.e + g.hi * d.i0;
+        const T pad = rounding::slab<T> * (abs(s.y1) + std::max(abs(g.lo), abs(g.hi)) * d.i0);
+        return {g, widen(range<T>{std::min({s.y1, lo_end, y2}), std::max({s.y1, hi_end, y2})}, pad), d, pad};
+    }
+    /// y' of the exact flow on [t1, t2] from y(t1) in y1 +- py, d the decay pair over the slab
+    /// (file comment): the hull of z(t1) and the ends of the flows of z' = F'(t) - a z under F''s
+    /// extremes, padded for rounding as `enclose` is.
+    [[nodiscard]] range<T> slope_on(T t1, T y1, T py, T t2, const decay_pair<T>& d) const {
+        using std::abs;
+        const range<T> fd = forcing_derivative_on<1>(f_, t1, t2);
+        const range<T> f1 = f_.range_on(t1, t1);
+        check_enclosure(fd, t1, t2, "derivative_range_on");
+        const range<T> z1 = f1 + w_.shift + (-w_.a) * range<T>{y1 - py, y1 + py};
+        const T lo_end = z1.lo * d.e + fd.lo * d.i0, hi_end = z1.hi * d.e + fd.hi * d.i0;
+        const T mz = std::max(abs(z1.lo), abs(z1.hi)), mf = std::max(abs(f1.lo), abs(f1.hi));
+        const T pad = rounding::slab<T> * (mf + abs(w_.shift) + abs(w_.a) * (abs(y1) + py) + mz + std::max(abs(fd.lo), abs(fd.hi)) * d.i0);
+        return widen(range<T>{std::min(z1.lo, lo_end), std::max(z1.hi, hi_end)}, pad);
     }
     /// Newton on y(t) = level (the level y' points to): t_past a little beyond its landing point
     /// (t_w when there is no clear prediction), and the landing point itself when Newton met the
@@ -203,8 +239,10 @@ private:
         const T y = value(t);
         const char* side = w_.side == bound::lower ? "lower" : "upper";
         if (!(abs(y - level) <= w_.eta / T(4)) && w_.a < T(0))
-            throw blow_up_error(message("the ", side, " bound grows without limit: it reached y = ", y, " at t = ", t,
-                                        " on a decreasing resistance (finite-time blow-up)"));
+            throw blow_up_error(message("the ", side, " bound grows without limit: it reached y = ", y, " at t = ", t, " on the cell [", w_.dn,
+                                        ", ", w_.up, "], whose line has slope ", w_.a,
+                                        " < 0 (the resistance decreases there). Either the exact solution blows up in finite "
+                                        "time, or the cell is too wide to bracket it: narrower cells (options.edges, width_tol) give a bracket"));
         if (!(abs(y - level) <= w_.eta / T(4))) return overshoot(s, level, dir, t);
         return {true, t, y, dir};
     }

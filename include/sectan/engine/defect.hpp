@@ -14,7 +14,7 @@
 #pragma once
 
 #include <sectan/concepts.hpp>
-#include <sectan/engine/forcing_curvature.hpp>
+#include <sectan/engine/forcing_derivative.hpp>
 #include <sectan/lines.hpp>
 #include <sectan/numeric/range.hpp>
 #include <sectan/numeric/rounding.hpp>

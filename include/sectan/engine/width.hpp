@@ -132,9 +132,12 @@ private:
         const bool lm = l.kind == motion::moving, um = u.kind == motion::moving;
         if (lm && um) {
             alpha = u.slope;
-            const range<T> y = enclose(l, la, lb, ta, tb, shift_l);
-            const T c = l.slope - u.slope;
-            kmax = (shift_u - shift_l) + std::max(c * y.lo, c * y.hi);
+            kmax = shift_u - shift_l;
+            // Both bounds in one cell have parallel lines (c = 0): k is constant, no enclosure of y.
+            if (const T c = l.slope - u.slope; c != T(0)) {
+                const range<T> y = enclose(l, la, lb, ta, tb, shift_l);
+                kmax += std::max(c * y.lo, c * y.hi);
+            }
         } else if (lm) { // upper held at u.y_start
             alpha = l.slope;
             kmax = l.slope * u.y_start - (f_.range_on(ta, tb).lo + shift_l);

@@ -37,6 +37,11 @@ template <class T>
 [[nodiscard]] constexpr range<T> hull(range<T> a, range<T> b) noexcept {
     return {std::min(a.lo, b.lo), std::max(a.hi, b.hi)};
 }
+/// The common part of two enclosures of the same set (empty, lo > hi, only if one is wrong).
+template <class T>
+[[nodiscard]] constexpr range<T> intersect(range<T> a, range<T> b) noexcept {
+    return {std::max(a.lo, b.lo), std::min(a.hi, b.hi)};
+}
 /// Widens an enclosure by `pad` on both sides (used to absorb rounding).
 template <class T>
 [[nodiscard]] constexpr range<T> widen(range<T> a, T pad) noexcept {
