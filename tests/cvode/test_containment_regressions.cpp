@@ -103,6 +103,24 @@ TEST_CASE("regression: crossings the bound passes in less than one rounding unit
     }
 }
 
+TEST_CASE("regression: Riccati order, crossings finer than a rounding unit of t run on the cell's lines",
+          "[cvode][property][regression]") {
+    // Concave signed power laws (l = 0.36 .. 0.51) under engine orders, width_tol ~ 1e-6, Riccati
+    // order: the quadratic bound crosses a small cell near 0 at t ~ 9 .. 36 faster than 3 pad/8 per
+    // ulp of t. The Riccati million (session 10) refused these five ("cannot locate the time the
+    // lower bound crosses y = 0.000151 near t = 35.68 finely enough"); such a segment now runs on
+    // the cell's lines, whose crossing search widens a line over the overshoot.
+    sectan::cvode::solver cv;
+    for (const std::uint64_t i : {388206, 443561, 506318, 582785, 994290}) {
+        const auto p = containment::make_problem(20261214, i);
+        const auto v = containment::check(p, cv, sectan::bracket_order::riccati);
+        INFO("problem " << i << ": " << containment::describe(p) << v.detail);
+        CHECK(v.result == containment::status::ok);
+        CHECK(v.checks == p.times.size());
+        CHECK(v.quadratic_segments > 0);
+    }
+}
+
 TEST_CASE("regression: a convex signed power law driven through zero by a sinusoid at width_tol 2.4e-6",
           "[cvode][property][regression]") {
     // The issue-15 family (d = 4.81, l = 2.249, amplitude 1-5): 17 of 324 sinusoids of a scan

@@ -133,10 +133,7 @@ private:
     template <class F>
     void run_moving(const F& f, T t_w) {
         if constexpr (constant_piece<F> && std::is_floating_point_v<T>) {
-            if (part_->at(line_.cell).q2 != T(0)) {
-                run_riccati(f, t_w);
-                return;
-            }
+            if (part_->at(line_.cell).q2 != T(0) && run_riccati(f, t_w)) return;
         }
         const cell<T>& c = part_->at(line_.cell);
         const T a = c.slope;
@@ -196,8 +193,12 @@ private:
     /// closed form (riccati_flow::time_to; bisection on the closed form if rounding puts that
     /// time off the level). The segment's allowance covers every time inside it and is kept
     /// below eta/8 (else the step is halved), so the exact flow stays in the padded cell.
+    /// false: this segment cannot be certified on the quadratics (its crossing is finer than a
+    /// rounding unit of t, or the closed form's rounding stays above eta/8): nothing has changed,
+    /// and the caller runs it on the cell's lines, which bound R on the same padded cell and
+    /// can be widened over such a crossing (widen.hpp).
     template <class F>
-    void run_riccati(const F& f, T t_w) {
+    [[nodiscard]] bool run_riccati(const F& f, T t_w) {
         using std::abs;
         const cell<T>& c = part_->at(line_.cell);
         const T up = c.level_up(), dn = c.level_down(), eta = c.pad_hi;
@@ -208,7 +209,7 @@ private:
         const T v = flow.g - (c.q2 * y_s + c.q1) * y_s;
         if ((v > T(0) && !(y_s < up)) || (v < T(0) && !(y_s > dn))) { // on the level already: switch now
             switch_cell(f, v > T(0) ? +1 : -1);
-            return;
+            return true;
         }
         auto at = [&](T t) { return flow.value(y_s, flow.t_of(t - t_s).t); };
         T t_lim = std::min(t_w, t_s + flow.max_step());
@@ -250,10 +251,7 @@ private:
                             met = true;
                         }
                     }
-                    if (!met)
-                        throw solver_error(message("cannot locate the time the ", side_ == bound::lower ? "lower" : "upper", " bound crosses y = ",
-                                                   level, " near t = ", b, " finely enough (it moves more than the cell padding ", eta,
-                                                   " within one rounding unit of t): use a wider scalar type or rescale time"));
+                    if (!met) return false;
                 }
                 t_e = t_c;
                 y_e = y_c;
@@ -271,10 +269,9 @@ private:
             seg.quad = c.q2;
             push_segment(seg);
             if (found) switch_cell(f, dir);
-            return;
+            return true;
         }
-        throw solver_error(message("cannot bound the rounding of the Riccati closed form of the ", side_ == bound::lower ? "lower" : "upper",
-                                   " bound from t = ", t_s, " (y = ", y_s, ") within the cell padding ", eta));
+        return false;
     }
     /// After reaching a switching level in direction dir (never a floor cell: no quadratics there).
     template <class F>
