@@ -92,7 +92,7 @@ public:
         const prediction pred = predict();
         if constexpr (slope_known) {
             if (pred.dir != 0) {
-                const range<T> slope = slope_on(w_.t_s, w_.y_s, T(0), pred.t_root, decay_and_integral(w_.a, pred.t_root - w_.t_s));
+                const range<T> slope = slope_on(w_.t_s, w_.y_s, T(0), pred.t_root, pred.d);
                 if (pred.dir > 0 ? slope.lo > T(0) : slope.hi < T(0)) return {true, pred.t_root, pred.y_root, pred.dir};
             }
         }
@@ -179,20 +179,23 @@ private:
     struct prediction {
         T t_past, t_root, y_root;
         int dir;
+        decay_pair<T> d; // dir != 0: the decay pair over [t_s, t_root] that y_root was computed with
     };
 
     [[nodiscard]] prediction predict() const {
-        const prediction none{w_.t_w, w_.t_w, T(0), 0};
+        const prediction none{w_.t_w, w_.t_w, T(0), 0, {T(1), T(0)}};
         T v = T(f_(w_.t_s)) + w_.shift - w_.a * w_.y_s;
         if (!(v != T(0)) || !is_finite(v)) return none;
         const int dir = v > T(0) ? +1 : -1;
         const T level = dir > 0 ? w_.up : w_.dn;
         T t = w_.t_s + (level - w_.y_s) / v;
         T y = T(0);
+        decay_pair<T> d{T(1), T(0)};
         bool met = false;
         for (int it = 0; it < 8; ++it) {
             if (!(t > w_.t_s) || !(t < w_.t_w)) return none;
-            y = value(t);
+            d = decay_and_integral(w_.a, t - w_.t_s);
+            y = closed_form(f_, w_.t_s, w_.y_s, w_.a, w_.shift, t, d);
             if (abs_of(y - level) <= w_.eta / T(8)) {
                 met = true;
                 break;
@@ -203,7 +206,7 @@ private:
         }
         if (!(t > w_.t_s) || !(t < w_.t_w)) return none;
         const T past = w_.t_s + (t - w_.t_s) * T(1.02);
-        return {past < w_.t_w ? past : w_.t_w, t, y, met ? dir : 0};
+        return {past < w_.t_w ? past : w_.t_w, t, y, met ? dir : 0, d};
     }
 
     /// Constant forcing: y moves monotonically from y_s towards y_eq = g/a (a > 0), so it meets
