@@ -4,6 +4,8 @@
 // and the resampling of a plain callable.
 #include "sectan_catch.hpp"
 
+#include "enclosure_check.hpp"
+
 #include <sectan/sectan.hpp>
 
 #include <algorithm>
@@ -66,20 +68,7 @@ void check_response(const std::string& name, const F& f, const Twin& twin, ld ra
 /// range_on(t1, t2) contains the sampled values of f on [t1, t2].
 template <class F>
 void check_range(const std::string& name, const F& f, double t1, double t2) {
-    const auto r = f.range_on(t1, t2);
-    double lo = f(t1), hi = f(t1);
-    for (int i = 0; i <= 4000; ++i) {
-        const double t = t1 + (t2 - t1) * i / 4000;
-        const double v = f(t);
-        lo = std::min(lo, v);
-        hi = std::max(hi, v);
-        INFO(name << ": t = " << t << " value " << v << " range [" << r.lo << ", " << r.hi << "]");
-        REQUIRE(r.lo <= v);
-        REQUIRE(v <= r.hi);
-    }
-    // Not absurdly wide either: within 1 + |range| of the sampled hull (interval Horner of a
-    // polynomial may overestimate, but not by orders of magnitude on these windows).
-    CHECK(r.hi - r.lo <= 4 * (hi - lo) + 1e-9 * (1 + std::abs(hi)));
+    check_encloses(name, f.range_on(t1, t2), [&](double t) { return double(f(t)); }, t1, t2, 4000);
 }
 
 } // namespace

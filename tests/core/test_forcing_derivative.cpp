@@ -4,6 +4,7 @@
 // from it is refused by name.
 #include "sectan_catch.hpp"
 
+#include "enclosure_check.hpp"
 #include "example1.hpp"
 
 #include <sectan/engine/forcing_derivative.hpp>
@@ -27,20 +28,7 @@ using ld = long double;
 /// at 2,001 times of [t1, t2], and is not absurdly wider than their hull.
 template <int K, class G, class D>
 void check_derivative(const std::string& name, const G& g, D d, double t1, double t2) {
-    const auto r = forcing_derivative_on<K>(g, t1, t2);
-    ld lo = d(t1), hi = d(t1);
-    for (int i = 0; i <= 2000; ++i) {
-        const double t = t1 + (t2 - t1) * i / 2000;
-        const ld v = d(t);
-        lo = std::min(lo, v);
-        hi = std::max(hi, v);
-        INFO(name << " F^(" << K << "): t = " << t << " value " << double(v) << " enclosure [" << r.lo << ", " << r.hi << "]");
-        REQUIRE(ld(r.lo) <= v);
-        REQUIRE(v <= ld(r.hi));
-    }
-    INFO(name << " F^(" << K << ") on [" << t1 << ", " << t2 << "]: enclosure [" << r.lo << ", " << r.hi << "], sampled hull ["
-              << double(lo) << ", " << double(hi) << "]");
-    CHECK(ld(r.hi - r.lo) <= 4 * (hi - lo) + 1e-9L * (1 + std::abs(hi)));
+    check_encloses(name + " F^(" + std::to_string(K) + ")", forcing_derivative_on<K>(g, t1, t2), [&](double t) { return ld(d(t)); }, t1, t2, 2000);
 }
 
 /// The value of a polynomial's K-th derivative, in long double.
